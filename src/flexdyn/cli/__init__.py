@@ -1,0 +1,51 @@
+"""The ``flexdyn`` command line: a thin layer over the Python API.
+
+Each module in this package adds one command to the app through its ``register(app)`` function. User errors
+(:class:`flexdyn.errors.InputError`, bad options) print one message and exit with status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import sys
+
+import click
+import typer
+
+from ..errors import InputError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(
+    name="flexdyn",
+    help="Static and dynamic analysis of flexure-hinge mechanisms with damping.",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+)
+
+for _module in sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")):
+    importlib.import_module(f"{__name__}.{_module}").register(app)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0 success, 2 bad input)."""
+    try:
+        app(args=argv, standalone_mode=False, prog_name="flexdyn")
+    except InputError as error:
+        print(f"flexdyn: error: {error}", file=sys.stderr)
+        return 2
+    except click.exceptions.Exit as done:
+        return done.exit_code
+    except click.ClickException as error:
+        error.show()
+        return 2
+    except click.exceptions.Abort:
+        print("flexdyn: aborted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,129 @@
+"""Isotropic elastic materials for flexures, with a few sourced presets.
+
+Examples
+--------
+>>> steel = material("AISI 1045")
+>>> steel.E, steel.nu, steel.rho
+(205000000000.0, 0.29, 7850.0)
+>>> round(steel.G / 1e9, 2)
+79.46
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .errors import InputError
+from .units import to_si
+
+__all__ = ["PRESETS", "Material", "material"]
+
+
+@dataclass(frozen=True)
+class Material:
+    """Linear elastic isotropic material, SI units.
+
+    Attributes
+    ----------
+    name : str
+    E : float
+        Young's modulus, Pa.
+    nu : float
+        Poisson's ratio.
+    rho : float
+        Density, kg/m^3.
+    yield_strength : float or None
+        0.2 % proof stress, Pa (None when unknown; then a stress limit must be given explicitly).
+    source : str
+        Where the values come from.
+    """
+
+    name: str
+    E: float
+    nu: float
+    rho: float
+    yield_strength: float | None = None
+    source: str = "given by the user"
+
+    def __post_init__(self) -> None:
+        if not self.E > 0:
+            raise InputError(f"material '{self.name}': E = {self.E} Pa, must be > 0")
+        if not -1.0 < self.nu < 0.5:
+            raise InputError(f"material '{self.name}': nu = {self.nu}, must be in (-1, 0.5)")
+        if not self.rho > 0:
+            raise InputError(f"material '{self.name}': rho = {self.rho} kg/m^3, must be > 0")
+        if self.yield_strength is not None and not self.yield_strength > 0:
+            raise InputError(f"material '{self.name}': yield strength = {self.yield_strength} Pa, must be > 0")
+
+    @property
+    def G(self) -> float:
+        """Shear modulus E / (2 (1 + nu)), Pa."""
+        return self.E / (2.0 * (1.0 + self.nu))
+
+    @property
+    def E_plane_strain(self) -> float:
+        """Modulus of a wide hinge, E / (1 - nu^2), Pa."""
+        return self.E / (1.0 - self.nu**2)
+
+    @classmethod
+    def from_quantities(cls, name: str = "custom", *, E, nu, rho=7850.0, yield_strength=None,
+                        source: str = "given by the user") -> Material:
+        """Build from quantity strings or SI numbers: ``Material.from_quantities(E="205 GPa", nu=0.29)``."""
+        return cls(
+            name=name,
+            E=float(to_si(E, "Pa", name=f"material '{name}' E")),
+            nu=float(to_si(nu, "", name=f"material '{name}' nu")),
+            rho=float(to_si(rho, "kg/m^3", name=f"material '{name}' rho")),
+            yield_strength=None if yield_strength is None
+            else float(to_si(yield_strength, "Pa", name=f"material '{name}' yield strength")),
+            source=source,
+        )
+
+
+PRESETS: dict[str, Material] = {
+    m.name: m
+    for m in (
+        # E and nu as used in the seed paper (Nguyen et al. 2020); rho and the cold-drawn yield strength
+        # (530 MPa) from the AISI 1045 data sheet in ASM Handbook Vol. 1 / MatWeb.
+        Material("AISI 1045", 205e9, 0.29, 7850.0, 530e6,
+                 "E, nu: Nguyen et al. 2020 (seed paper); rho, yield (cold drawn): ASM Handbook Vol. 1"),
+        # ASM Aerospace Specification Metals data sheet for 7075-T6 plate.
+        Material("Al 7075-T6", 71.7e9, 0.33, 2810.0, 503e6, "ASM Aerospace Specification Metals, 7075-T6"),
+        # ASM Aerospace Specification Metals data sheet, Ti-6Al-4V (Grade 5), annealed.
+        Material("Ti-6Al-4V", 113.8e9, 0.342, 4430.0, 880e6,
+                 "ASM Aerospace Specification Metals, Ti-6Al-4V Grade 5 annealed"),
+        # EN 10089 minimum proof stress for quenched and tempered 50CrV4; E and rho from the same standard's
+        # informative annex, nu typical of steels.
+        Material("50CrV4 spring steel", 210e9, 0.30, 7800.0, 1200e6,
+                 "EN 10089 (quenched and tempered 50CrV4, 1.8159)"),
+        # Copper Development Association data for C17200, solution treated and aged (TH04).
+        Material("CuBe2 (C17200)", 131e9, 0.30, 8250.0, 1000e6,
+                 "Copper Development Association, C17200 TH04"),
+    )
+}
+
+_ALIASES = {
+    "aisi1045": "AISI 1045", "1045": "AISI 1045", "c45": "AISI 1045", "steel": "AISI 1045",
+    "al7075t6": "Al 7075-T6", "7075t6": "Al 7075-T6", "7075": "Al 7075-T6", "aluminium": "Al 7075-T6",
+    "aluminum": "Al 7075-T6",
+    "ti6al4v": "Ti-6Al-4V", "titanium": "Ti-6Al-4V",
+    "50crv4springsteel": "50CrV4 spring steel", "50crv4": "50CrV4 spring steel",
+    "springsteel": "50CrV4 spring steel",
+    "cube2c17200": "CuBe2 (C17200)", "cube2": "CuBe2 (C17200)", "c17200": "CuBe2 (C17200)",
+    "berylliumcopper": "CuBe2 (C17200)",
+}
+
+
+def _key(name: str) -> str:
+    return "".join(ch for ch in name.lower() if ch.isalnum())
+
+
+def material(name: str) -> Material:
+    """The preset called ``name`` (case, spaces and dashes ignored: "aisi-1045", "Al 7075-T6", "ti6al4v")."""
+    key = _key(name)
+    for preset in PRESETS.values():
+        if _key(preset.name) == key:
+            return preset
+    if key in _ALIASES:
+        return PRESETS[_ALIASES[key]]
+    raise InputError(f"unknown material {name!r}; presets are: {', '.join(PRESETS)}")

@@ -1,0 +1,246 @@
+"""The validated description of a planar flexure mechanism, in SI units.
+
+These frozen dataclasses are what :func:`flexdyn.mechanism.load` returns and what every model builder
+(:mod:`flexdyn.prb`, :mod:`flexdyn.fem`) consumes: one description feeds every analysis. All lengths are in m,
+angles in rad, masses in kg, inertias in kg m^2 (about the z axis, normal to the plate), stiffnesses in SI.
+
+The plane of the mechanism is x-y; the plate is extruded along z with thickness ``Mechanism.thickness``, which is
+also the out-of-plane width ``b`` of every hinge.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..materials import Material
+
+__all__ = [
+    "Actuator",
+    "Body",
+    "Damping",
+    "Hinge",
+    "Lumped",
+    "LumpedSpring",
+    "Mechanism",
+    "PointMass",
+    "Port",
+    "Sensor",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class Body:
+    """A rigid link (or the ground when ``fixed``).
+
+    Attributes
+    ----------
+    name : str
+    fixed : bool
+        Clamped to the world (ground). A mechanism may have several fixed bodies.
+    mass : float
+        Own mass, kg: from the outline area, plate thickness and density, or as given (lumped body).
+        Sensors and point masses are not included here.
+    centroid : ndarray, shape (2,)
+        Centre of mass, m.
+    inertia : float
+        Moment of inertia about the centroid, about z, kg m^2.
+    outline : ndarray, shape (n, 2), or None
+        Outer boundary polygon, counter-clockwise, m. None for a lumped body (no drawing).
+    holes : tuple of ndarray
+        Inner boundary polygons (material removed), clockwise or counter-clockwise, m.
+    """
+
+    name: str
+    fixed: bool
+    mass: float
+    centroid: np.ndarray
+    inertia: float
+    outline: np.ndarray | None = None
+    holes: tuple[np.ndarray, ...] = ()
+
+
+@dataclass(frozen=True, eq=False)
+class Hinge:
+    """A notch flexure hinge between two bodies.
+
+    Attributes
+    ----------
+    name : str
+    between : tuple of two body names, or None in a lumped description
+    at : ndarray, shape (2,), or None
+        Centre of the neck, m.
+    axis : float
+        Direction of the hinge's length (the neck's beam axis) from +x, rad.
+    profile : flexdyn.hinges profile or None
+        The notch geometry (``flexdyn.hinges.make_profile``); None when the hinge is known only by ``stiffness``.
+    model : str
+        Stiffness model for the PRB ("lobontiu", "quadrature", ...; see ``flexdyn.hinges.MODELS``).
+    stiffness : float or None
+        Rotational stiffness given directly, N m/rad (then ``profile`` may be None).
+    damping : float
+        Viscous rotational damper in parallel, N m s/rad.
+    """
+
+    name: str
+    between: tuple[str, str] | None
+    at: np.ndarray | None
+    axis: float
+    profile: Any | None
+    model: str = "lobontiu"
+    stiffness: float | None = None
+    damping: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class Port:
+    """A point on a body, with a unit direction, where force goes in or motion is read."""
+
+    name: str
+    body: str
+    at: np.ndarray
+    direction: np.ndarray
+
+
+@dataclass(frozen=True)
+class Sensor:
+    """A transducer of mass ``mass`` (kg) mounted at a port (e.g. an accelerometer)."""
+
+    name: str
+    port: str
+    mass: float
+
+
+@dataclass(frozen=True, eq=False)
+class PointMass:
+    """An added mass on a body at ``at`` (m), with its own inertia about its centre (kg m^2)."""
+
+    name: str
+    body: str
+    at: np.ndarray
+    mass: float
+    inertia: float = 0.0
+
+
+@dataclass(frozen=True)
+class Actuator:
+    """A linear actuator (e.g. a piezo stack) acting at a port along the port's direction, reacting on ground.
+
+    Attributes
+    ----------
+    name : str
+    port : str
+    stiffness : float
+        Axial stiffness of the actuator, N/m, in series between ground and the port.
+    moving_mass : float
+        Effective mass moving with the port, kg (for a stack of mass m fixed at one end, m/3).
+    damping : float
+        Axial viscous damping, N s/m.
+    """
+
+    name: str
+    port: str
+    stiffness: float
+    moving_mass: float = 0.0
+    damping: float = 0.0
+
+
+@dataclass(frozen=True)
+class Damping:
+    """How damping enters the model; at most one of ``modal`` and ``rayleigh`` is set.
+
+    Hinge dampers (``Hinge.damping``) and actuator damping add to either.
+
+    Attributes
+    ----------
+    modal : tuple of float or None
+        Modal damping ratios of the first modes (the last value applies to all higher modes).
+    rayleigh : tuple (alpha, beta) or None
+        C = alpha M + beta K.
+    """
+
+    modal: tuple[float, ...] | None = None
+    rayleigh: tuple[float, float] | None = None
+
+    @property
+    def description(self) -> str:
+        if self.modal is not None:
+            return "modal damping ratios " + ", ".join(f"{z:g}" for z in self.modal)
+        if self.rayleigh is not None:
+            return f"Rayleigh damping C = {self.rayleigh[0]:g} M + {self.rayleigh[1]:g} K"
+        return "no modal or Rayleigh damping (hinge and actuator dampers only)"
+
+
+@dataclass(frozen=True)
+class LumpedSpring:
+    """One term c_i K_i of a lumped equivalent stiffness K_eq = sum c_i K_i."""
+
+    hinge: str
+    coefficient: float
+
+
+@dataclass(frozen=True)
+class Lumped:
+    """A one-coordinate model given as numbers (the seed paper's form)."""
+
+    coordinate: str
+    inertia: float
+    springs: tuple[LumpedSpring, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class Mechanism:
+    """A validated planar flexure mechanism.
+
+    Attributes
+    ----------
+    name : str
+    source : str
+        Where it came from: a file path, or ``example:NAME``.
+    material : Material
+    thickness : float
+        Plate thickness along z, m: the out-of-plane width b of every hinge.
+    bodies, hinges, ports, sensors, point_masses, actuators : tuples of the dataclasses above
+    damping : Damping
+    lumped : Lumped or None
+        Set for a lumped description (then bodies may be empty and hinges carry no placement).
+    hinge_model : str
+        Default hinge model of the PRB engine: "prb" (revolute joint + torsional spring) or "compliance"
+        (3-DOF elastic element from the hinge's full compliance matrix).
+    """
+
+    name: str
+    source: str
+    material: Material
+    thickness: float
+    bodies: tuple[Body, ...] = ()
+    hinges: tuple[Hinge, ...] = ()
+    ports: tuple[Port, ...] = ()
+    sensors: tuple[Sensor, ...] = ()
+    point_masses: tuple[PointMass, ...] = ()
+    actuators: tuple[Actuator, ...] = ()
+    damping: Damping = field(default_factory=Damping)
+    lumped: Lumped | None = None
+    hinge_model: str = "prb"
+
+    def body(self, name: str) -> Body:
+        return _by_name(self.bodies, name, "body")
+
+    def hinge(self, name: str) -> Hinge:
+        return _by_name(self.hinges, name, "hinge")
+
+    def port(self, name: str) -> Port:
+        return _by_name(self.ports, name, "port")
+
+    @property
+    def moving_bodies(self) -> tuple[Body, ...]:
+        return tuple(b for b in self.bodies if not b.fixed)
+
+
+def _by_name(items, name: str, kind: str):
+    for item in items:
+        if item.name == name:
+            return item
+    raise KeyError(f"no {kind} named {name!r}")

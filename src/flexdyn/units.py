@@ -1,0 +1,131 @@
+"""Quantities with units at the edges, SI floats inside.
+
+Users write quantities as strings with units ("4.7 mm", "205 GPa", "1.83e-3 kg m^2") or as bare numbers, which
+are taken as SI. :func:`to_si` checks the dimension against the SI unit expected and returns a float (or an
+array for lists), so nothing past the loading layer ever sees a unit.
+
+Examples
+--------
+>>> to_si("4.7 mm", "m")
+0.0047
+>>> to_si("205 GPa", "Pa")
+205000000000.0
+>>> to_si(0.29, "")
+0.29
+>>> to_si("4.7 kg", "m", name="R")
+Traceback (most recent call last):
+...
+flexdyn.errors.InputError: R = '4.7 kg' has the dimension of mass, expected a length (unit like m)
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import Any
+
+import numpy as np
+import pint
+
+from .errors import InputError
+
+__all__ = ["InputError", "format_si", "registry", "to_si"]
+
+
+@functools.cache
+def registry() -> pint.UnitRegistry:
+    """The shared pint registry (built once; building one takes about 0.1 s)."""
+    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    return ureg
+
+
+_DIMENSION_WORDS = {
+    "[length]": "a length",
+    "[mass]": "mass",
+    "[time]": "time",
+    "": "a dimensionless number",
+    "[mass] / [length] / [time] ** 2": "a pressure or modulus",
+    "[length] ** 2 * [mass]": "a moment of inertia",
+    "[length] ** 2 * [mass] / [time] ** 2": "an energy or torque",
+    "[mass] / [length] ** 3": "a density",
+    "[length] * [mass] / [time] ** 2": "a force",
+    "1 / [time]": "a frequency",
+}
+
+
+def _describe(dimensionality: Any) -> str:
+    key = str(dimensionality)
+    if key in _DIMENSION_WORDS:
+        return _DIMENSION_WORDS[key]
+    return f"dimension {key}"
+
+
+def _scalar_to_si(value: Any, unit: pint.Unit, name: str) -> float:
+    ureg = registry()
+    if isinstance(value, bool):
+        raise InputError(f"{name} = {value!r} is not a number")
+    if isinstance(value, int | float | np.floating | np.integer):
+        magnitude = float(value)
+    else:
+        if isinstance(value, pint.Quantity):
+            quantity = value
+        elif isinstance(value, str):
+            text = value.strip().replace("^", "**")
+            if not text:
+                raise InputError(f"{name} is empty, expected a number with a unit like {unit:~}")
+            try:
+                quantity = ureg.Quantity(text)
+            except Exception as error:  # pint raises several unrelated types for bad text
+                raise InputError(f"{name} = {value!r} is not a quantity pint understands ({error})") from None
+        else:
+            raise InputError(f"{name} = {value!r} is not a number or a quantity string")
+        if not isinstance(quantity, pint.Quantity):
+            quantity = ureg.Quantity(float(quantity), "")
+        if quantity.dimensionality != unit.dimensionality:
+            raise InputError(
+                f"{name} = {value!r} has the dimension of {_describe(quantity.dimensionality).removeprefix('a ')}"
+                f", expected {_describe(unit.dimensionality)} (unit like {unit:~P})".replace(
+                    "(unit like )", "(no unit)"
+                )
+            )
+        magnitude = float(quantity.to(unit).magnitude)
+    if not math.isfinite(magnitude):
+        raise InputError(f"{name} = {value!r} is not finite")
+    return magnitude
+
+
+def to_si(value: Any, unit: str, *, name: str = "value") -> float | np.ndarray:
+    """Convert a quantity to a float in the SI unit ``unit``.
+
+    Parameters
+    ----------
+    value : str, float, int, pint.Quantity or a list of these
+        ``"4.7 mm"``, ``4.7e-3`` (bare numbers are already SI), ``"1.83e-3 kg m^2"``. Lists give arrays.
+    unit : str
+        The SI unit expected, e.g. ``"m"``, ``"Pa"``, ``"kg m^2"``, ``""`` for dimensionless. It fixes the
+        dimension that ``value`` must have.
+    name : str
+        What the value is, for the error message ("hinge 'H1' R").
+
+    Raises
+    ------
+    InputError
+        Wrong dimension, unparseable text, or a value that is not finite.
+    """
+    target = registry().Unit(unit.replace("^", "**")) if unit else registry().dimensionless
+    if isinstance(value, list | tuple | np.ndarray):
+        return np.array([to_si(v, unit, name=f"{name}[{i}]") for i, v in enumerate(value)], dtype=float)
+    return _scalar_to_si(value, target, name)
+
+
+def format_si(value: float, unit: str, display: str | None = None, digits: int = 5) -> str:
+    """Format an SI value for people, optionally converted to the unit ``display``.
+
+    >>> format_si(18.96099, "N m/rad", "N mm/rad", digits=7)
+    '18960.99 N mm/rad'
+    """
+    if display is not None and display != unit:
+        ureg = registry()
+        value = float(ureg.Quantity(value, unit.replace("^", "**")).to(display.replace("^", "**")).magnitude)
+        unit = display
+    return f"{value:.{digits}g} {unit}".strip()
