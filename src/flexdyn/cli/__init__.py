@@ -10,7 +10,6 @@ import importlib
 import pkgutil
 import sys
 
-import click
 import typer
 
 from ..errors import InputError
@@ -30,20 +29,18 @@ for _module in sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.na
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status (0 success, 2 bad input)."""
+    """Run the command line; returns the exit status (0 success, 2 bad input or bad options)."""
     try:
-        app(args=argv, standalone_mode=False, prog_name="flexdyn")
+        # Standalone mode: typer reports bad options itself (usage message, status 2) and ends in SystemExit.
+        app(args=argv, prog_name="flexdyn")
     except InputError as error:
         print(f"flexdyn: error: {error}", file=sys.stderr)
         return 2
-    except click.exceptions.Exit as done:
-        return done.exit_code
-    except click.ClickException as error:
-        error.show()
-        return 2
-    except click.exceptions.Abort:
-        print("flexdyn: aborted", file=sys.stderr)
-        return 130
+    except SystemExit as done:
+        if done.code is None or isinstance(done.code, int):
+            return done.code or 0
+        print(done.code, file=sys.stderr)
+        return 1
     return 0
 
 
