@@ -1,0 +1,448 @@
+"""Load a mechanism description (TOML) into a validated :class:`~flexdyn.mechanism.model.Mechanism`.
+
+Loading goes in three steps, each reporting every problem it finds at once, in the form
+``FILE: hinge 'H1' (hinge #2): t = 0 mm, must be > 0``:
+
+1. TOML syntax (file, line, column);
+2. structure and values (:mod:`flexdyn.mechanism.schema`, pydantic): unknown or missing keys, types, units,
+   bounds;
+3. references and geometry (:mod:`flexdyn.mechanism.validation`).
+
+Examples
+--------
+>>> mech = loads('''
+... name = "one hinge"
+... material = "AISI 1045"
+... plate = { thickness = "10 mm" }
+... [[body]]
+... name = "ground"
+... fixed = true
+... outline = [[-20, -10], [-4.7, -10], [-4.7, 10], [-20, 10]]
+... [[body]]
+... name = "lever"
+... outline = [[4.7, -5], [64.7, -5], [64.7, 5], [4.7, 5]]
+... [[hinge]]
+... name = "H1"
+... between = ["lever", "ground"]
+... at = [0, 0]
+... profile = { type = "circular", R = "4.7 mm", t = "0.6 mm" }
+... ''')
+>>> mech.hinge("H1").between        # ordered (body at -l/2, body at +l/2)
+('ground', 'lever')
+>>> round(mech.body("lever").mass, 4)
+0.0471
+>>> loads('material = "AISI 1045"\\nplate = { thickness = "0 mm" }\\n[lumped]\\ninertia = 1\\n'
+...       'springs = [{ hinge = "H", coefficient = 1 }]\\n[[hinge]]\\nname = "H"\\nstiffness = 1',
+...       source="m.toml")
+Traceback (most recent call last):
+...
+flexdyn.mechanism.loader.MechanismError: m.toml: [plate]: thickness = 0 mm, must be > 0
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+import tomllib
+import typing
+from collections.abc import Mapping
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from ..errors import InputError
+from ..materials import PRESETS, Material, material
+from ..units import to_si
+from . import geometry, schema, validation
+from .model import (
+    Actuator,
+    Body,
+    Damping,
+    Hinge,
+    Lumped,
+    LumpedSpring,
+    Mechanism,
+    PointMass,
+    Port,
+    Sensor,
+)
+
+__all__ = ["HINGE_MODELS", "MechanismError", "from_dict", "load", "load_file", "loads", "resolve"]
+
+#: Values of the top-level ``hinge_model`` key and of ``load(..., hinge_model=...)``.
+HINGE_MODELS = ("prb", "compliance")
+
+
+class MechanismError(InputError):
+    """Every problem of one mechanism description: ``problems`` one per entry; str() gives all of them."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = tuple(problems)
+        super().__init__("\n".join(self.problems))
+
+
+def _hinges_api():
+    from .. import hinges
+
+    return hinges.make_profile, hinges.MODELS, hinges.applicable_models
+
+
+# ------------------------------------------------------------------------------------------------ locating
+
+
+def resolve(name_or_path: str | Path) -> Path:
+    """The file a command-line argument means: an existing path, or the name of a shipped example.
+
+    >>> resolve("lever-1-3").name
+    'lever-1-3.toml'
+    """
+    from .examples import EXAMPLES, example_path
+
+    path = Path(name_or_path)
+    if path.is_file():
+        return path
+    name = str(name_or_path)
+    if name in EXAMPLES:
+        return example_path(name)
+    if path.exists():
+        raise InputError(f"{path}: is not a file")
+    close = difflib.get_close_matches(name, EXAMPLES, n=1)
+    hint = f" (did you mean the example {close[0]!r}?)" if close else ""
+    raise InputError(f"{path}: no such file, and not the name of a shipped example{hint}; examples are: "
+                     + ", ".join(EXAMPLES))
+
+
+# --------------------------------------------------------------------------------------------- entry points
+
+
+def load(path: str | Path, *, hinge_model: str | None = None) -> Mechanism:
+    """Load and validate a mechanism description.
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML file, or the name of a shipped example (see :data:`flexdyn.mechanism.EXAMPLES`).
+    hinge_model : {"prb", "compliance"}, optional
+        Overrides the file's top-level ``hinge_model``.
+
+    Raises
+    ------
+    InputError
+        (a :class:`MechanismError`) naming the file, the entry and the rule for every problem found.
+    """
+    from .examples import EXAMPLES, example_path
+
+    resolved = resolve(path)
+    source = str(path)
+    if resolved.stem in EXAMPLES and resolved.resolve() == example_path(resolved.stem).resolve():
+        source = f"example:{resolved.stem}"
+    return load_file(resolved, source=source, hinge_model=hinge_model)
+
+
+def load_file(path: Path, *, source: str, hinge_model: str | None = None) -> Mechanism:
+    """Load the file ``path`` (which must exist); ``source`` goes to ``Mechanism.source``."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"{path}: is not a UTF-8 text file ({error.reason} at byte {error.start})") \
+            from None
+    except OSError as error:
+        raise InputError(f"{path}: cannot be read ({error.strerror})") from None
+    return loads(text, source=source, hinge_model=hinge_model, where=str(path))
+
+
+def loads(text: str, *, source: str = "<string>", hinge_model: str | None = None,
+          where: str | None = None) -> Mechanism:
+    """Load a mechanism description from TOML text; ``source`` names it in ``Mechanism.source``.
+
+    ``where`` names it in messages (default: ``source``).
+    """
+    where = where or source
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        message = str(error)
+        found = re.search(r"\(at line (\d+), column (\d+)\)", message)
+        if found:
+            detail = message[: found.start()].strip()
+            raise MechanismError([f"{where}:{found.group(1)}:{found.group(2)}: TOML syntax error: {detail} "
+                                  f"(line {found.group(1)}, column {found.group(2)})"]) from None
+        raise MechanismError([f"{where}: TOML syntax error: {message}"]) from None
+    return from_dict(data, source=source, hinge_model=hinge_model, where=where)
+
+
+def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: str | None = None,
+              where: str | None = None) -> Mechanism:
+    """Validate a parsed description (the dict ``tomllib`` gives) and build the :class:`Mechanism`."""
+    where = where or source
+    data = dict(data)
+    if hinge_model is not None and hinge_model not in HINGE_MODELS:
+        allowed = ", ".join(map(repr, HINGE_MODELS))
+        raise InputError(f"hinge_model = {hinge_model!r}, must be one of {allowed}")
+    unit, scale = _length_unit(data, where)
+    try:
+        document = schema.Document.model_validate(data, context={"length_scale": scale})
+    except ValidationError as error:
+        raise MechanismError([f"{where}: {m}" for m in _messages(error, data)]) from None
+    mech, problems = _build(document, data, source, where, unit, scale)
+    if problems:
+        raise MechanismError([f"{where}: {m}" for m in problems])
+    if hinge_model is not None:
+        mech = replace(mech, hinge_model=hinge_model)
+    return mech
+
+
+def _length_unit(data: dict, where: str) -> tuple[str, float]:
+    unit = data.get("length_unit", "mm")
+    if not isinstance(unit, str):
+        raise MechanismError([f"{where}: length_unit = {schema.show(unit)}, expected a unit name like "
+                              '"mm"'])
+    try:
+        scale = float(to_si(f"1 {unit}", "m", name="length_unit"))
+    except InputError:
+        raise MechanismError([f"{where}: length_unit = {unit!r} is not a unit of length (use \"mm\", \"m\", "
+                              "\"um\", \"in\", ...)"]) from None
+    return unit, scale
+
+
+# ----------------------------------------------------------------------------------------- error messages
+
+
+def _entry_label(kind: str, index: int, data: Mapping) -> str:
+    entries = data.get(kind)
+    name = None
+    if isinstance(entries, list) and index < len(entries) and isinstance(entries[index], dict):
+        name = entries[index].get("name")
+    if isinstance(name, str) and name:
+        return f"{kind} '{name}' ({kind} #{index + 1})"
+    return f"{kind} #{index + 1}"
+
+
+def _model_class(annotation) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _model_class(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _allowed_keys(loc: tuple) -> list[str]:
+    model: type[BaseModel] | None = schema.Document
+    for part in loc:
+        if isinstance(part, int) or model is None:
+            continue
+        field = model.model_fields.get(part)
+        model = None if field is None else _model_class(field.annotation)
+    return list(model.model_fields) if model is not None else []
+
+
+_TYPE_WORDS = {
+    "bool_type": "expected true or false", "bool_parsing": "expected true or false",
+    "string_type": "expected a text string", "list_type": "expected a list", "tuple_type": "expected a list",
+    "dict_type": "expected a table", "model_type": "expected a table",
+    "model_attributes_type": "expected a table",
+    "float_type": "expected a number", "float_parsing": "expected a number", "int_type": "expected a number",
+    "string_too_short": "must not be empty",
+}
+
+
+def _messages(error: ValidationError, data: Mapping) -> list[str]:
+    messages = []
+    for err in error.errors(include_url=False):
+        loc = tuple(err["loc"])
+        labels, rest = [], list(loc)
+        if rest and rest[0] in schema.ARRAY_TABLES and len(rest) > 1 and isinstance(rest[1], int):
+            labels.append(_entry_label(rest[0], rest[1], data))
+            rest = rest[2:]
+        elif rest and rest[0] in schema.TABLES and (len(rest) > 1 or err["type"] == "flexdyn"):
+            labels.append(f"[{rest[0]}]")
+            rest = rest[1:]
+        # Nested lists (lumped springs): "springs #2".
+        while len(rest) > 1:
+            key = rest.pop(0)
+            if rest and isinstance(rest[0], int):
+                labels.append(f"{key} #{rest.pop(0) + 1}")
+            else:
+                labels.append(str(key))
+        field = str(rest[0]) if rest else ""
+        kind = err["type"]
+        if kind == "flexdyn":
+            text = err["msg"]
+        elif kind == "missing":
+            if not labels and field in schema.TABLES:
+                text = f"the [{field}] table is required"
+            else:
+                text = f"{field} is required"
+        elif kind == "extra_forbidden":
+            allowed = _allowed_keys(loc[:-1])
+            close = difflib.get_close_matches(field, allowed, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            text = f"unknown key {field!r}{hint}; allowed keys: {', '.join(allowed)}"
+        elif kind == "literal_error":
+            text = f"{field} = {schema.show(err['input'])}, must be one of {err['ctx']['expected']}"
+        elif kind == "too_short":
+            text = f"{field} is empty, give at least {err['ctx'].get('min_length', 1)} entry"
+        elif kind == "list_type" and not labels and field in schema.ARRAY_TABLES:
+            text = f"{field} must be an array of tables: write [[{field}]], not [{field}]"
+        elif kind in _TYPE_WORDS:
+            text = f"{field} = {schema.show(err['input'])}, {_TYPE_WORDS[kind]}"
+        else:
+            text = f"{field}: {err['msg']}"
+        messages.append(": ".join([*labels, text]))
+    return messages
+
+
+# -------------------------------------------------------------------------------------------------- building
+
+
+def _material(entry: schema.MaterialEntry) -> tuple[Material | None, list[str]]:
+    overrides = {k: getattr(entry, k) for k in ("E", "nu", "rho", "yield_strength")
+                 if getattr(entry, k) is not None}
+    base = None
+    if entry.name is not None:
+        try:
+            base = material(entry.name)
+        except InputError:
+            base = None
+    if base is None:
+        missing = [k for k in ("E", "nu", "rho") if k not in overrides]
+        if missing:
+            what = (f"name = {entry.name!r} is not a preset ({', '.join(PRESETS)}), so " if entry.name
+                    else "")
+            return None, [f"[material]: {what}E, nu and rho must be given; missing: {', '.join(missing)}"]
+        name = entry.name or "custom"
+        source = entry.source or "given in the mechanism file"
+        try:
+            return Material(name, overrides["E"], overrides["nu"], overrides["rho"],
+                            overrides.get("yield_strength"), source), []
+        except InputError as error:
+            return None, [f"[material]: {error}"]
+    if not overrides:
+        return base, []
+    source = entry.source or f"{base.source}; overridden in the mechanism file: {', '.join(overrides)}"
+    try:
+        return replace(base, source=source, **overrides), []
+    except InputError as error:
+        return None, [f"[material]: {error}"]
+
+
+def _body(entry: schema.BodyEntry, mat: Material | None, thickness: float) -> Body:
+    outline = None if entry.outline is None else geometry.orient_ccw(np.array(entry.outline))
+    holes = tuple(np.array(h) for h in entry.holes)
+    mass, centroid, inertia = 0.0, np.zeros(2), 0.0
+    drawable = outline is not None and geometry.polygon_problem(outline, validation.LENGTH_TOL) is None
+    if drawable and mat is not None:
+        try:
+            mass, centroid, inertia = geometry.mass_properties(outline, holes, thickness, mat.rho)
+        except ValueError:
+            pass  # holes as large as the outline: reported by validation
+    if entry.mass is not None:
+        mass = entry.mass
+    if entry.inertia is not None:
+        inertia = entry.inertia
+    if entry.centroid is not None:
+        centroid = np.array(entry.centroid)
+    return Body(entry.name, entry.fixed, float(mass), np.asarray(centroid, dtype=float), float(inertia),
+                outline, holes)
+
+
+def _hinge(entry: schema.HingeEntry, label: str, problems: list[str]) -> Hinge:
+    make_profile, models, applicable_models = _hinges_api()
+    profile, model = None, entry.model
+    if entry.profile is not None:
+        params = {k: v for k, v in entry.profile.items() if k != "type"}
+        try:
+            profile = make_profile(entry.profile["type"], **params)
+        except InputError as error:
+            problems.append(f"{label}: profile: {error}")
+    if entry.stiffness is not None and entry.model is not None:
+        problems.append(f"{label}: give model (stiffness computed from the profile) or stiffness (given), "
+                        "not both")
+    if model is not None and model not in models:
+        problems.append(f"{label}: model = {model!r}, must be one of {', '.join(models)}")
+    elif model is not None and profile is not None and model not in applicable_models(profile.type):
+        problems.append(f"{label}: model = {model!r} does not apply to a {profile.type} hinge; models for "
+                        f"{profile.type}: {', '.join(applicable_models(profile.type))}")
+    if model is None:
+        if profile is None:
+            model = "given"
+        else:
+            model = "lobontiu" if "lobontiu" in applicable_models(profile.type) else "quadrature"
+    return Hinge(
+        name=entry.name,
+        between=entry.between,
+        at=None if entry.at is None else np.array(entry.at),
+        axis=float(entry.axis),
+        profile=profile,
+        model=model,
+        stiffness=entry.stiffness,
+        damping=float(entry.damping),
+    )
+
+
+def _build(doc: schema.Document, data: Mapping, source: str, where: str, unit: str,
+           scale: float) -> tuple[Mechanism, list[str]]:
+    problems: list[str] = []
+    mat, found = _material(doc.material)
+    problems += found
+    thickness = doc.plate.thickness
+
+    positions: dict[tuple[str, str], int] = {}
+    for kind in schema.ARRAY_TABLES:
+        for i, entry in enumerate(getattr(doc, kind)):
+            positions.setdefault((kind, entry.name), i)
+
+    def label(kind: str, name: str) -> str:
+        i = positions.get((kind, name))
+        return f"{kind} '{name}'" if i is None else f"{kind} '{name}' ({kind} #{i + 1})"
+
+    bodies = tuple(_body(b, mat, thickness) for b in doc.body)
+    hinges = tuple(_hinge(h, label("hinge", h.name), problems) for h in doc.hinge)
+    ports = tuple(Port(p.name, p.body, np.array(p.at), np.array(p.direction)) for p in doc.port)
+    sensors = tuple(Sensor(s.name, s.port, s.mass) for s in doc.sensor)
+    point_masses = tuple(PointMass(m.name, m.body, np.array(m.at), m.mass, m.inertia) for m in doc.point_mass)
+    actuators = tuple(Actuator(a.name, a.port, a.stiffness, a.moving_mass, a.damping) for a in doc.actuator)
+    damping = Damping(
+        modal=doc.damping.modal,
+        rayleigh=None if doc.damping.rayleigh is None
+        else (doc.damping.rayleigh.alpha, doc.damping.rayleigh.beta),
+    )
+    lumped = None
+    if doc.lumped is not None:
+        lumped = Lumped(doc.lumped.coordinate, doc.lumped.inertia,
+                        tuple(LumpedSpring(s.hinge, s.coefficient) for s in doc.lumped.springs))
+    mech = Mechanism(
+        name=doc.name or Path(where).stem,
+        source=source,
+        material=mat if mat is not None else PRESETS["AISI 1045"],
+        thickness=thickness,
+        bodies=bodies,
+        hinges=hinges,
+        ports=ports,
+        sensors=sensors,
+        point_masses=point_masses,
+        actuators=actuators,
+        damping=damping,
+        lumped=lumped,
+        hinge_model=doc.hinge_model,
+    )
+    if problems:  # a hinge without its profile cannot be placed; report the entries first
+        return mech, problems
+    problems += validation.check(mech, label=label, unit=unit, scale=scale, ordered=False)
+    if problems:
+        return mech, problems
+    # Order every drawn hinge's bodies as (body at -l/2, body at +l/2): the hinge library's frame.
+    by_name = {b.name: b for b in bodies}
+    ordered = []
+    for hinge in hinges:
+        if (hinge.profile is not None and hinge.between is not None and hinge.at is not None
+                and all(by_name[b].outline is not None for b in hinge.between)):
+            order, _ = validation.hinge_end_bodies(hinge, by_name)
+            hinge = replace(hinge, between=order)
+        ordered.append(hinge)
+    return replace(mech, hinges=tuple(ordered)), problems

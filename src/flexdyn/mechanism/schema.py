@@ -1,0 +1,462 @@
+"""The structure of a mechanism description (TOML), as pydantic models that convert every value to SI.
+
+Each model mirrors one table of the file; unknown keys are refused, quantities (``"4.7 mm"`` or a bare SI
+number) become SI floats, coordinates (lists of numbers in the file's ``length_unit``, or quantity strings)
+become metres. The loader (:mod:`flexdyn.mechanism.loader`) validates a parsed file with
+``Document.model_validate(data, context={"length_scale": ...})`` and turns the errors into
+:class:`~flexdyn.errors.InputError` messages; cross-references and geometry are checked afterwards
+(:mod:`flexdyn.mechanism.validation`).
+
+Validators raise :class:`pydantic_core.PydanticCustomError` of type ``"flexdyn"`` whose message is already
+phrased for people: ``t = 0 mm, must be > 0``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    StrictBool,
+    StrictStr,
+    ValidationInfo,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError
+
+from ..errors import InputError
+from ..hinges import PROFILE_TYPES
+from ..units import to_si
+
+__all__ = [
+    "ARRAY_TABLES",
+    "CIRCLE_SEGMENTS",
+    "PROFILE_PARAMETERS",
+    "TABLES",
+    "ActuatorEntry",
+    "BodyEntry",
+    "DampingEntry",
+    "Document",
+    "HingeEntry",
+    "LumpedEntry",
+    "LumpedSpringEntry",
+    "MaterialEntry",
+    "PlateEntry",
+    "PointMassEntry",
+    "PortEntry",
+    "RayleighEntry",
+    "SensorEntry",
+    "show",
+]
+
+#: Keys of the file that are arrays of tables (``[[body]]``), with the entry kind used in messages.
+ARRAY_TABLES = ("body", "hinge", "port", "sensor", "point_mass", "actuator")
+#: Keys of the file that are single tables (``[material]``).
+TABLES = ("material", "plate", "damping", "lumped")
+
+#: Parameters of each hinge profile type (all lengths), as ``flexdyn.hinges.make_profile`` takes them.
+PROFILE_PARAMETERS: dict[str, tuple[str, ...]] = dict(PROFILE_TYPES)
+
+#: Sides of the polygon standing for a circular hole, unless the hole gives ``segments``.
+CIRCLE_SEGMENTS = 64
+
+# No notch hinge is a metre long: a bare number above this was meant in mm (bare numbers are SI).
+_LARGEST_HINGE = 1.0
+
+
+def show(value: Any) -> str:
+    """A value as the user wrote it, for messages: strings bare, lists and numbers as in TOML.
+
+    >>> show("0 mm"), show(0), show([1, 2.5]), show(True)
+    ('0 mm', '0', '[1, 2.5]', 'true')
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return value
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(show(v) if not isinstance(v, str) else repr(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k} = {show(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, float) and value.is_integer() and abs(value) < 1e16:
+        return str(int(value))
+    return str(value)
+
+
+def _fail(message: str):
+    raise PydanticCustomError("flexdyn", message)
+
+
+def _si_scalar(value: Any, unit: str, field: str) -> float:
+    if isinstance(value, list | tuple | dict):
+        _fail(f"{field} = {show(value)} is not a single quantity (expected a number or a string like "
+              f"'1 {unit}')")
+    try:
+        return float(to_si(value, unit, name=field))
+    except InputError as error:
+        _fail(str(error))
+    raise AssertionError  # unreachable: _fail raises
+
+
+def _check_bounds(value: float, raw: Any, field: str, gt=None, ge=None, lt=None, le=None) -> float:
+    rules = [(gt, lambda v, b: v > b, "> "), (ge, lambda v, b: v >= b, ">= "),
+             (lt, lambda v, b: v < b, "< "), (le, lambda v, b: v <= b, "<= ")]
+    for bound, ok, word in rules:
+        if bound is not None and not ok(value, bound):
+            _fail(f"{field} = {show(raw)}, must be {word}{show(bound)}")
+    return value
+
+
+def quantity(unit: str, *, gt=None, ge=None, lt=None, le=None):
+    """An annotated float field: a quantity with the dimension of ``unit``, converted to it, with bounds."""
+
+    def validate(value: Any, info: ValidationInfo) -> float:
+        si = _si_scalar(value, unit, info.field_name)
+        return _check_bounds(si, value, info.field_name, gt, ge, lt, le)
+
+    return Annotated[float, BeforeValidator(validate)]
+
+
+def _length_scale(info: ValidationInfo) -> float:
+    return float((info.context or {}).get("length_scale", 1e-3))
+
+
+def _coordinate(value: Any, scale: float, field: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        _fail(f"{field} = {show(value)}: a coordinate is a number (in the file's length_unit) or a length "
+              "string like '4.7 mm'")
+    if isinstance(value, str):
+        return _si_scalar(value, "m", field)
+    if not math.isfinite(value):
+        _fail(f"{field} = {show(value)} is not finite")
+    return float(value) * scale
+
+
+def _point_value(value: Any, scale: float, field: str) -> tuple[float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        _fail(f"{field} = {show(value)}, expected a point [x, y]")
+    return (_coordinate(value[0], scale, field), _coordinate(value[1], scale, field))
+
+
+def _point(value: Any, info: ValidationInfo) -> tuple[float, float]:
+    return _point_value(value, _length_scale(info), info.field_name)
+
+
+def _polygon_value(value: Any, scale: float, field: str) -> tuple[tuple[float, float], ...]:
+    if not isinstance(value, list | tuple) or not all(isinstance(p, list | tuple) for p in value):
+        _fail(f"{field} = {show(value)}, expected a list of points [[x1, y1], [x2, y2], ...]")
+    points = [_point_value(p, scale, f"{field} vertex {i + 1}") for i, p in enumerate(value)]
+    if len(points) > 3 and np.allclose(points[0], points[-1], rtol=0, atol=1e-12):
+        points = points[:-1]  # a closing repeat of the first vertex is harmless
+    if len(points) < 3:
+        _fail(f"{field} has {len(points)} vertices, a polygon needs at least 3")
+    return tuple(points)
+
+
+def _polygon(value: Any, info: ValidationInfo):
+    return _polygon_value(value, _length_scale(info), info.field_name)
+
+
+def _circle_value(value: dict, scale: float, field: str) -> tuple[tuple[float, float], ...]:
+    """``{ center = [x, y], radius = r, segments = n }`` as an n-gon of the circle's area."""
+    unknown = sorted(set(value) - {"center", "radius", "segments"})
+    if unknown:
+        _fail(f"{field}: unknown key {unknown[0]!r} of a circular hole (keys: center, radius, segments)")
+    if "center" not in value or "radius" not in value:
+        _fail(f"{field}: a circular hole needs center = [x, y] and radius")
+    cx, cy = _point_value(value["center"], scale, f"{field} center")
+    radius = _check_bounds(_coordinate(value["radius"], scale, f"{field} radius"), value["radius"],
+                           f"{field} radius", gt=0)
+    segments = value.get("segments", CIRCLE_SEGMENTS)
+    if isinstance(segments, bool) or not isinstance(segments, int) or segments < 8:
+        _fail(f"{field} segments = {show(segments)}, must be an integer >= 8")
+    step = 2 * math.pi / segments
+    # The polygon's circumradius is chosen so that its area is the circle's: mass properties stay exact to
+    # O(step^4) instead of O(step^2).
+    rho = radius * math.sqrt(step / math.sin(step))
+    return tuple((cx + rho * math.cos(k * step), cy + rho * math.sin(k * step)) for k in range(segments))
+
+
+def _holes(value: Any, info: ValidationInfo):
+    if not isinstance(value, list | tuple):
+        _fail(f"holes = {show(value)}, expected a list of polygons or circles")
+    scale = _length_scale(info)
+    return tuple(_circle_value(h, scale, f"hole #{i + 1}") if isinstance(h, dict)
+                 else _polygon_value(h, scale, f"hole #{i + 1}") for i, h in enumerate(value))
+
+
+def _angle_or_vector(value: Any, field: str) -> float:
+    """An angle from +x: "90 deg", a bare number (rad) or a direction vector [x, y]."""
+    if isinstance(value, list | tuple):
+        if len(value) != 2 or not all(isinstance(c, int | float) and not isinstance(c, bool) for c in value):
+            _fail(f"{field} = {show(value)}, expected an angle ('90 deg', radians) or a direction [x, y]")
+        if math.hypot(*value) == 0 or not all(math.isfinite(c) for c in value):
+            _fail(f"{field} = {show(value)}, a direction vector must be finite and non-zero")
+        return math.atan2(value[1], value[0])
+    if isinstance(value, str):
+        try:
+            return float(to_si(value, "rad", name=field))
+        except InputError:
+            _fail(f"{field} = {value!r} is not an angle (write '90 deg', a number in radians, or a direction "
+                  "vector [x, y])")
+    return _si_scalar(value, "rad", field)
+
+
+def _axis(value: Any, info: ValidationInfo) -> float:
+    return _angle_or_vector(value, info.field_name)
+
+
+def _direction(value: Any, info: ValidationInfo) -> tuple[float, float]:
+    if isinstance(value, list | tuple) and len(value) == 2 \
+            and all(isinstance(c, int | float) and not isinstance(c, bool) for c in value):
+        norm = math.hypot(*value)
+        if norm == 0 or not math.isfinite(norm):
+            _fail(f"{info.field_name} = {show(value)}, a direction vector must be finite and non-zero")
+        return (value[0] / norm, value[1] / norm)
+    angle = _angle_or_vector(value, info.field_name)
+    return (math.cos(angle), math.sin(angle))
+
+
+def _name(value: Any, info: ValidationInfo) -> str:
+    if not isinstance(value, str):
+        _fail(f"{info.field_name} = {show(value)}, expected a text string")
+    if not value.strip():
+        _fail(f"{info.field_name} is empty")
+    return value
+
+
+def _between(value: Any, info: ValidationInfo) -> tuple[str, str]:
+    if not isinstance(value, list | tuple) or len(value) != 2 or not all(isinstance(v, str) for v in value):
+        _fail(f"between = {show(value)}, expected the names of two bodies [\"a\", \"b\"]")
+    if value[0] == value[1]:
+        _fail(f"between = {show(value)}, a hinge joins two different bodies")
+    return (value[0], value[1])
+
+
+def _modal(value: Any, info: ValidationInfo) -> tuple[float, ...]:
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        value = [value]
+    if not isinstance(value, list | tuple) or not value:
+        _fail(f"modal = {show(value)}, expected a list of damping ratios like [0.0088]")
+    ratios = []
+    for i, z in enumerate(value):
+        ratio = _si_scalar(z, "", f"modal ratio #{i + 1}")
+        if not 0.0 <= ratio < 1.0:
+            _fail(f"modal ratio #{i + 1} = {show(z)}, must be in [0, 1) (a damping ratio, not a percentage)")
+        ratios.append(ratio)
+    return tuple(ratios)
+
+
+Name = Annotated[str, BeforeValidator(_name)]
+Point = Annotated[tuple[float, float], BeforeValidator(_point)]
+Polygon = Annotated[tuple[tuple[float, float], ...], BeforeValidator(_polygon)]
+Holes = Annotated[tuple[tuple[tuple[float, float], ...], ...], BeforeValidator(_holes)]
+Angle = Annotated[float, BeforeValidator(_axis)]
+Direction = Annotated[tuple[float, float], BeforeValidator(_direction)]
+
+
+class _Entry(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+
+
+class MaterialEntry(_Entry):
+    """``[material]``: a preset by ``name``, optionally with overrides, or a full custom material."""
+
+    name: Name | None = None
+    E: quantity("Pa", gt=0) | None = None
+    nu: quantity("", gt=-1, lt=0.5) | None = None
+    rho: quantity("kg/m^3", gt=0) | None = None
+    yield_strength: quantity("Pa", gt=0) | None = None
+    source: StrictStr | None = None
+
+
+class PlateEntry(_Entry):
+    """``[plate]``: the thickness of the monolithic part along z, which is every hinge's width b."""
+
+    thickness: quantity("m", gt=0)
+
+
+class BodyEntry(_Entry):
+    """``[[body]]``: a rigid link drawn as an ``outline`` (with ``holes``), lumped, or both."""
+
+    name: Name
+    fixed: StrictBool = False
+    outline: Polygon | None = None
+    holes: Holes = ()
+    mass: quantity("kg", ge=0) | None = None
+    inertia: quantity("kg m^2", ge=0) | None = None
+    centroid: Point | None = None
+
+    @model_validator(mode="after")
+    def _lumped_needs_mass(self):
+        if self.holes and self.outline is None:
+            _fail("holes are given without an outline")
+        if self.outline is None and not self.fixed:
+            missing = [k for k in ("mass", "inertia", "centroid") if getattr(self, k) is None]
+            if missing:
+                _fail("a moving body without an outline needs mass, inertia and centroid; missing: "
+                      + ", ".join(missing))
+        return self
+
+
+def _custom_samples(raw: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``h = [[x1, h1], [x2, h2], ...]``: thickness samples of a custom contour, x from the neck centre."""
+    if not isinstance(raw, list | tuple) or len(raw) < 2 \
+            or not all(isinstance(p, list | tuple) and len(p) == 2 for p in raw):
+        _fail(f"h = {show(raw)}, expected a list of at least 2 pairs [x, h] (x from the neck centre, h the "
+              "thickness there; lengths as quantities like '1 mm' or SI numbers)")
+    xs = [_si_scalar(p[0], "m", f"h #{i + 1} x") for i, p in enumerate(raw)]
+    hs = [_check_bounds(_si_scalar(p[1], "m", f"h #{i + 1} h"), p[1], f"h #{i + 1} h", gt=0)
+          for i, p in enumerate(raw)]
+    return (np.array(xs), np.array(hs))
+
+
+def _profile(value: Any, info: ValidationInfo) -> dict[str, Any]:
+    """Check a profile table's type and parameters; returns {"type": ..., params in SI}."""
+    if not isinstance(value, dict):
+        _fail(f"profile = {show(value)}, expected a table like {{ type = \"circular\", R = \"4.7 mm\", "
+              "t = \"0.6 mm\" }")
+    if "type" not in value:
+        _fail("profile has no type (one of " + ", ".join(PROFILE_PARAMETERS) + ")")
+    kind = value["type"]
+    if kind not in PROFILE_PARAMETERS:
+        _fail(f"profile type = {show(kind)}, must be one of " + ", ".join(PROFILE_PARAMETERS))
+    expected = PROFILE_PARAMETERS[kind]
+    unknown = [k for k in value if k != "type" and k not in expected]
+    if unknown:
+        _fail(f"profile type {kind} has no parameter {', '.join(unknown)} (its parameters: "
+              + ", ".join(expected) + ")")
+    missing = [k for k in expected if k not in value]
+    if missing:
+        _fail(f"profile type {kind} needs " + ", ".join(missing))
+    params: dict[str, Any] = {}
+    for key in expected:
+        raw = value[key]
+        if kind == "custom" and key == "h":
+            params[key] = _custom_samples(raw)
+        else:
+            params[key] = _check_bounds(_si_scalar(raw, "m", key), raw, key, gt=0)
+            if not isinstance(raw, str) and params[key] > _LARGEST_HINGE:
+                _fail(f"{key} = {show(raw)} means {show(raw)} m (bare numbers are SI); write it with its unit, "
+                      f"e.g. '{show(raw)} mm'")
+    return {"type": kind, **params}
+
+
+class HingeEntry(_Entry):
+    """``[[hinge]]``: a notch hinge between two bodies, by ``profile`` (geometry) and/or ``stiffness``."""
+
+    name: Name
+    between: Annotated[tuple[str, str], BeforeValidator(_between)] | None = None
+    at: Point | None = None
+    axis: Angle = 0.0
+    profile: Annotated[dict[str, Any], BeforeValidator(_profile)] | None = None
+    model: StrictStr | None = None
+    stiffness: quantity("N m/rad", gt=0) | None = None
+    damping: quantity("N m s/rad", ge=0) = 0.0
+
+    @model_validator(mode="after")
+    def _profile_or_stiffness(self):
+        if self.profile is None and self.stiffness is None:
+            _fail("a hinge needs a profile (its geometry) or a stiffness (e.g. stiffness = \"2.0 N m/rad\")")
+        return self
+
+
+class PortEntry(_Entry):
+    """``[[port]]``: a point and direction on a body where force goes in or motion is read."""
+
+    name: Name
+    body: Name
+    at: Point
+    direction: Direction
+
+
+class SensorEntry(_Entry):
+    """``[[sensor]]``: a transducer of some mass mounted at a port (an accelerometer)."""
+
+    name: Name
+    port: Name
+    mass: quantity("kg", ge=0)
+
+
+class PointMassEntry(_Entry):
+    """``[[point_mass]]``: an added mass on a body (a screw, a mirror, a clamp)."""
+
+    name: Name
+    body: Name
+    at: Point
+    mass: quantity("kg", gt=0)
+    inertia: quantity("kg m^2", ge=0) = 0.0
+
+
+class ActuatorEntry(_Entry):
+    """``[[actuator]]``: a linear actuator (piezo stack) at a port, along its direction, reacting on
+    ground."""
+
+    name: Name
+    port: Name
+    stiffness: quantity("N/m", gt=0)
+    moving_mass: quantity("kg", ge=0) = 0.0
+    damping: quantity("N s/m", ge=0) = 0.0
+
+
+class RayleighEntry(_Entry):
+    """``rayleigh = { alpha = ..., beta = ... }``: C = alpha M + beta K."""
+
+    alpha: quantity("1/s", ge=0) = 0.0
+    beta: quantity("s", ge=0) = 0.0
+
+
+class DampingEntry(_Entry):
+    """``[damping]``: modal ratios or Rayleigh coefficients (hinge and actuator dampers add to either)."""
+
+    modal: Annotated[tuple[float, ...], BeforeValidator(_modal)] | None = None
+    rayleigh: RayleighEntry | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self):
+        if self.modal is not None and self.rayleigh is not None:
+            _fail("give modal or rayleigh damping, not both")
+        return self
+
+
+class LumpedSpringEntry(_Entry):
+    """One term of K_eq = sum c_i K_i."""
+
+    hinge: Name
+    coefficient: quantity("", gt=0)
+
+
+class LumpedEntry(_Entry):
+    """``[lumped]``: a one-coordinate model given as numbers."""
+
+    coordinate: Name = "q"
+    inertia: quantity("kg m^2", gt=0)
+    springs: list[LumpedSpringEntry] = Field(min_length=1)
+
+
+def _material_shorthand(value: Any) -> Any:
+    return {"name": value} if isinstance(value, str) else value
+
+
+class Document(_Entry):
+    """The whole file."""
+
+    name: Name | None = None
+    description: StrictStr = ""
+    length_unit: StrictStr = "mm"
+    hinge_model: Literal["prb", "compliance"] = "prb"
+    material: Annotated[MaterialEntry, BeforeValidator(_material_shorthand)]
+    plate: PlateEntry
+    body: list[BodyEntry] = []
+    hinge: list[HingeEntry] = []
+    port: list[PortEntry] = []
+    sensor: list[SensorEntry] = []
+    point_mass: list[PointMassEntry] = []
+    actuator: list[ActuatorEntry] = []
+    damping: DampingEntry = DampingEntry()
+    lumped: LumpedEntry | None = None
