@@ -1,0 +1,267 @@
+"""``flexdyn hinge``: stiffness, compliance matrix and strength of one notch hinge, every model side by side.
+
+Example::
+
+    flexdyn hinge circular --R "4.7 mm" --t "0.6 mm" --b "10 mm" --E "205 GPa" --json
+
+``--json`` keys (SI units): ``stiffness`` (model name -> N m/rad), ``deviation_from_quadrature`` (model name ->
+relative deviation of K), ``compliance_matrix`` (3x3, rows [u_x, u_y, theta_z], columns [F_x, F_y, M_z]),
+``compliance_model``, ``out_of_plane`` (C_z_Fz, C_z_My, C_thy_My, C_thx_Mx), ``max_rotation`` (rad, null when
+no allowable stress is known), ``max_moment`` (N m), ``stress_concentration``, ``allowable_stress``,
+``yield_strength``, ``safety_factor``, ``load_case`` (with --moment/--angle), ``profile``, ``material``,
+``assumptions`` (list of strings).
+"""
+
+from __future__ import annotations
+
+import math
+
+import typer
+
+from ..errors import InputError
+from ..hinges import (
+    APPLICABLE_MODELS,
+    KT_MODELS,
+    PROFILE_TYPES,
+    compliance,
+    make_profile,
+    moment_limit,
+    stiffness,
+    stress_concentration,
+)
+from ..materials import Material, material
+from ..units import to_si
+from ._common import console, print_json
+
+__all__ = ["hinge_report", "register"]
+
+_GEOMETRY_OPTIONS = ("R", "t", "l", "r", "a", "c", "H")
+_DEFAULT_MATERIAL = "AISI 1045"
+
+
+def _material(name, E, nu, yield_strength) -> tuple[Material, list[str]]:
+    notes = []
+    if name is not None and (E is not None or nu is not None):
+        raise InputError("give either --material or --E (with --nu), not both")
+    if name is None and E is None:
+        if nu is not None:
+            raise InputError("--nu needs --E (or use --material)")
+        name = _DEFAULT_MATERIAL
+        notes.append(f"material: neither --material nor --E given, using the preset {_DEFAULT_MATERIAL}")
+    if name is not None:
+        chosen = material(name)
+        if yield_strength is not None:
+            chosen = Material(chosen.name, chosen.E, chosen.nu, chosen.rho,
+                              float(to_si(yield_strength, "Pa", name="--yield-strength")),
+                              chosen.source + "; yield strength given by the user")
+        return chosen, notes
+    if nu is None:
+        notes.append("nu: not given, using 0.3")
+        nu = 0.3
+    chosen = Material.from_quantities("given by --E/--nu", E=E, nu=nu, yield_strength=yield_strength)
+    return chosen, notes
+
+
+def hinge_report(profile_type: str, geometry: dict, b, *, material_name=None, E=None, nu=None,
+                 yield_strength=None, modulus: str = "plane-stress", model: str = "quadrature",
+                 kt_model: str = "roark", safety_factor=1.0, allowable_stress=None, moment=None,
+                 angle=None) -> dict:
+    """Everything ``flexdyn hinge`` shows, as a JSON-ready dict (SI units). Quantities may carry units."""
+    key = profile_type.strip().lower()
+    if key == "custom":
+        raise InputError("a custom profile needs a function or samples of h(x): use the Python API "
+                         "flexdyn.hinges.make_profile('custom', l=..., h=...)")
+    if key not in PROFILE_TYPES or key == "custom":
+        types = ", ".join(k for k in PROFILE_TYPES if k != "custom")
+        raise InputError(f"unknown hinge profile {profile_type!r}; types are: {types}")
+    names = PROFILE_TYPES[key]
+    extra = sorted(k for k, v in geometry.items() if v is not None and k not in names)
+    if extra:
+        raise InputError(f"a {key} hinge takes {', '.join('--' + n for n in names)}; "
+                         f"{', '.join('--' + n for n in extra)} does not apply")
+    missing = [n for n in names if geometry.get(n) is None]
+    if missing:
+        raise InputError(f"a {key} hinge needs {', '.join('--' + n for n in missing)} "
+                         f"(it takes {', '.join('--' + n for n in names)})")
+    params = {n: float(to_si(geometry[n], "m", name=f"--{n}")) for n in names}
+    if b is None:
+        raise InputError("missing --b, the out-of-plane width of the hinge")
+    b = float(to_si(b, "m", name="--b"))
+    if not b > 0:
+        raise InputError(f"--b = {b:.6g} m, must be > 0")
+    profile = make_profile(key, **params)
+    chosen, notes = _material(material_name, E, nu, yield_strength)
+    if model not in APPLICABLE_MODELS[key]:
+        # let compliance() phrase the error (unknown model vs. model not for this type)
+        compliance(profile, E=chosen.E, b=b, nu=chosen.nu, model=model, modulus=modulus)
+    if kt_model not in KT_MODELS:
+        raise InputError(f"unknown stress-concentration model {kt_model!r}; models are: {', '.join(KT_MODELS)}")
+
+    models = APPLICABLE_MODELS[key]
+    K = {m: float(stiffness(profile, E=chosen.E, b=b, nu=chosen.nu, model=m, modulus=modulus)) for m in models}
+    deviation = {m: K[m] / K["quadrature"] - 1.0 for m in models}
+    result = compliance(profile, E=chosen.E, b=b, nu=chosen.nu, model=model, modulus=modulus)
+    oop = result.out_of_plane
+
+    safety = float(to_si(safety_factor, "", name="--safety-factor"))
+    if not safety >= 1.0:
+        raise InputError(f"--safety-factor = {safety:.6g}, must be >= 1")
+    kt = stress_concentration(profile, kt_model)
+    if allowable_stress is not None:
+        allowable = float(to_si(allowable_stress, "Pa", name="--allowable-stress"))
+        if not allowable > 0:
+            raise InputError(f"--allowable-stress = {allowable:.6g} Pa, must be > 0")
+        allowable_note = "allowable stress: given by --allowable-stress (safety factor not applied)"
+    elif chosen.yield_strength is not None:
+        allowable = chosen.yield_strength / safety
+        allowable_note = (f"allowable stress = yield strength {chosen.yield_strength / 1e6:.6g} MPa / safety "
+                          f"factor {safety:.6g} = {allowable / 1e6:.6g} MPa")
+    else:
+        allowable = None
+        allowable_note = ("no yield strength known for a material given by --E: the stress-limited angle needs "
+                          "--allowable-stress (or --yield-strength, or --material)")
+    M_max = float(moment_limit(profile, b, allowable, kt_model)) if allowable is not None else None
+    theta_max = M_max * float(result.C_thz_Mz) if M_max is not None else None
+
+    load_case = None
+    if moment is not None and angle is not None:
+        raise InputError("give --moment or --angle, not both")
+    if moment is not None or angle is not None:
+        if moment is not None:
+            M = float(to_si(moment, "N m", name="--moment"))
+            theta = M * float(result.C_thz_Mz)
+        else:
+            theta = float(to_si(angle, "rad", name="--angle"))
+            M = theta / float(result.C_thz_Mz)
+        sigma = float(kt.kt) * 6.0 * M / (b * profile.t**2)
+        load_case = {"moment": M, "angle": theta, "max_stress": sigma,
+                     "utilisation": None if allowable is None else abs(sigma) / allowable}
+
+    assumptions = list(result.assumptions) + notes + [kt.describe(), allowable_note,
+                                                     "strength: linear theory, small rotations"]
+    return {
+        "profile": {"type": key, **params, "b": b, "length": float(profile.length), "height": float(profile.height)},
+        "material": {"name": chosen.name, "E": chosen.E, "nu": chosen.nu, "yield_strength": chosen.yield_strength,
+                     "source": chosen.source},
+        "modulus": result.modulus,
+        "stiffness": K,
+        "deviation_from_quadrature": deviation,
+        "compliance_model": result.model,
+        "compliance_matrix": result.matrix,
+        "out_of_plane": {"C_z_Fz": oop.C_z_Fz, "C_z_My": oop.C_z_My, "C_thy_My": oop.C_thy_My,
+                         "C_thx_Mx": oop.C_thx_Mx},
+        "stress_concentration": {"model": kt.model, "kt": float(kt.kt), "source": kt.source,
+                                 "in_range": kt.in_range},
+        "yield_strength": chosen.yield_strength,
+        "safety_factor": safety,
+        "allowable_stress": allowable,
+        "max_moment": M_max,
+        "max_rotation": theta_max,
+        "load_case": load_case,
+        "assumptions": assumptions,
+    }
+
+
+def _print_report(data: dict) -> None:
+    from rich.table import Table
+
+    p = data["profile"]
+    shown = ", ".join(f"{k} = {p[k] * 1e3:.6g} mm" for k in PROFILE_TYPES[p["type"]])
+    m = data["material"]
+    console.print(f"[bold]{p['type']} hinge[/bold]: {shown}, b = {p['b'] * 1e3:.6g} mm")
+    console.print(f"material: {m['name']} (E = {m['E'] / 1e9:.6g} GPa, nu = {m['nu']:.6g}); "
+                  f"modulus: {data['modulus']}")
+
+    table = Table(title="Rotational stiffness K = 1/C_thz,Mz")
+    table.add_column("model")
+    table.add_column("K (N mm/rad)", justify="right")
+    table.add_column("vs quadrature", justify="right")
+    for name, value in data["stiffness"].items():
+        dev = data["deviation_from_quadrature"][name]
+        if name == "quadrature":
+            shown_dev = "reference"
+        elif abs(dev) < 1e-12:
+            shown_dev = "< 1e-12 (round-off)"
+        else:
+            shown_dev = f"{dev * 100:+.3g} %"
+        table.add_row(name, f"{value * 1e3:,.2f}".replace(",", " "), shown_dev)
+    console.print(table)
+
+    C = data["compliance_matrix"]
+    units = [["m/N", "m/N", "m/(N m)"], ["m/N", "m/N", "m/(N m)"], ["rad/N", "rad/N", "rad/(N m)"]]
+    table = Table(title=f"In-plane compliance at the free end ({data['compliance_model']})")
+    table.add_column("")
+    for col in ("F_x", "F_y", "M_z"):
+        table.add_column(col, justify="right")
+    for i, row in enumerate(("u_x", "u_y", "theta_z")):
+        table.add_row(row, *(f"{C[i][j]:.6g} {units[i][j]}" if C[i][j] != 0 else "0" for j in range(3)))
+    console.print(table)
+    o = data["out_of_plane"]
+    console.print(f"out of plane: C_z,Fz = {float(o['C_z_Fz']):.6g} m/N, C_z,My = {float(o['C_z_My']):.6g} "
+                  f"m/(N m), C_thy,My = {float(o['C_thy_My']):.6g} rad/(N m), C_thx,Mx = "
+                  f"{float(o['C_thx_Mx']):.6g} rad/(N m)")
+
+    table = Table(title="Strength at the neck")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    kt = data["stress_concentration"]
+    table.add_row(f"K_t ({kt['model']})", f"{kt['kt']:.4f}" + ("" if kt["in_range"] else " (extrapolated)"))
+    ys = data["yield_strength"]
+    table.add_row("yield strength", "unknown" if ys is None else f"{ys / 1e6:.6g} MPa")
+    table.add_row("safety factor", f"{data['safety_factor']:.6g}")
+    sa = data["allowable_stress"]
+    table.add_row("allowable stress", "needs --allowable-stress" if sa is None else f"{sa / 1e6:.6g} MPa")
+    if data["max_moment"] is not None:
+        table.add_row("stress-limited moment", f"{data['max_moment'] * 1e3:.6g} N mm")
+        table.add_row("stress-limited angle", f"{data['max_rotation']:.6g} rad = "
+                      f"{math.degrees(data['max_rotation']):.4g} deg")
+    else:
+        table.add_row("stress-limited angle", "needs --allowable-stress")
+    case = data["load_case"]
+    if case is not None:
+        table.add_row("load case", f"M = {case['moment'] * 1e3:.6g} N mm, theta = {case['angle']:.6g} rad")
+        table.add_row("peak stress", f"{case['max_stress'] / 1e6:.6g} MPa"
+                      + ("" if case["utilisation"] is None else f" ({case['utilisation'] * 100:.3g} % of allowable)"))
+    console.print(table)
+    console.print("assumptions:")
+    for note in data["assumptions"]:
+        console.print(f"  - {note}", markup=False)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``flexdyn hinge`` to the app."""
+
+    @app.command()
+    def hinge(
+        profile_type: str = typer.Argument(..., metavar="TYPE",
+                                           help="circular, elliptical, corner-filleted, leaf, parabolic, hyperbolic"),
+        R: str = typer.Option(None, "--R", help="notch radius (circular)"),
+        t: str = typer.Option(None, "--t", help="minimum thickness at the neck"),
+        b: str = typer.Option(None, "--b", help="out-of-plane width"),
+        l: str = typer.Option(None, "--l", help="hinge length (corner-filleted, leaf, parabolic, hyperbolic)"),
+        r: str = typer.Option(None, "--r", help="fillet radius (corner-filleted)"),
+        a: str = typer.Option(None, "--a", help="semi-axis along the hinge (elliptical)"),
+        c: str = typer.Option(None, "--c", help="semi-axis across the hinge, notch depth (elliptical)"),
+        H: str = typer.Option(None, "--H", help="thickness at the ends (parabolic, hyperbolic)"),
+        material_name: str = typer.Option(None, "--material", help="material preset, e.g. 'AISI 1045'"),
+        E: str = typer.Option(None, "--E", help="Young's modulus, e.g. '205 GPa'"),
+        nu: str = typer.Option(None, "--nu", help="Poisson's ratio (default 0.3 with --E)"),
+        yield_strength: str = typer.Option(None, "--yield-strength", help="yield strength, e.g. '530 MPa'"),
+        modulus: str = typer.Option("plane-stress", "--modulus", help="plane-stress (E) or wide (E/(1-nu^2))"),
+        model: str = typer.Option("quadrature", "--model", help="model of the compliance matrix and strength"),
+        kt_model: str = typer.Option("roark", "--kt-model", help="stress concentration: roark, tseytlin, nominal"),
+        safety_factor: str = typer.Option("1", "--safety-factor", help="allowable = yield / safety factor"),
+        allowable_stress: str = typer.Option(None, "--allowable-stress", help="allowable stress, e.g. '300 MPa'"),
+        moment: str = typer.Option(None, "--moment", help="end moment for the stress table, e.g. '50 N mm'"),
+        angle: str = typer.Option(None, "--angle", help="rotation for the stress table, e.g. '0.5 deg'"),
+        json_output: bool = typer.Option(False, "--json", help="print JSON (SI units) instead of tables"),
+    ) -> None:
+        """Stiffness of a notch hinge by every applicable model, its compliance matrix and its strength."""
+        data = hinge_report(profile_type, {"R": R, "t": t, "l": l, "r": r, "a": a, "c": c, "H": H}, b,
+                            material_name=material_name, E=E, nu=nu, yield_strength=yield_strength,
+                            modulus=modulus, model=model, kt_model=kt_model, safety_factor=safety_factor,
+                            allowable_stress=allowable_stress, moment=moment, angle=angle)
+        if json_output:
+            print_json(data)
+        else:
+            _print_report(data)

@@ -1,0 +1,367 @@
+"""Compliance matrix and rotational stiffness of a notch hinge, by quadrature or by a published closed form.
+
+Conventions (``docs/hinges.md``): the hinge axis is x, the clamped end at x = -l/2, the loaded (free) end at
+x = +l/2, the thickness h(x) along y and the width b along z (right-handed). The in-plane compliance relates
+the free-end displacements to the loads applied there,
+
+    [u_x, u_y, theta_z] = C [F_x, F_y, M_z],
+    C = [[C_x,Fx, 0, 0], [0, C_y,Fy, C_y,Mz], [0, C_thz,Fy, C_thz,Mz]]
+
+with s = l/2 - x the distance from the loaded end and E' the in-plane modulus (E, or E/(1 - nu^2) for a wide
+hinge):
+
+    C_thz,Mz = 12/(E' b) int dx/h^3        C_thz,Fy = C_y,Mz = 12/(E' b) int s dx/h^3
+    C_y,Fy   = 12/(E' b) int s^2 dx/h^3 + alpha/(G b) int dx/h        C_x,Fx = 1/(E' b) int dx/h
+
+The out-of-plane terms swap the roles of h and b (bending about y with I_y = h b^3 / 12) and add Saint-Venant
+torsion of the local h x b rectangle; they always use E (the wide-hinge argument concerns in-plane bending).
+
+Examples
+--------
+>>> from flexdyn.hinges import make_profile
+>>> p = make_profile("circular", R=4.7e-3, t=0.6e-3)
+>>> round(float(stiffness(p, E=205e9, b=10e-3, model="lobontiu")), 5)
+18.96099
+>>> c = compliance(p, E=205e9, b=10e-3, nu=0.29)
+>>> c.matrix.shape
+(3, 3)
+>>> bool(abs(c.C_thz_Fy / (4.7e-3 * c.C_thz_Mz) - 1) < 1e-13)   # symmetric hinge: coupling = (l/2) C_thz,Mz
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from ..errors import InputError
+from . import closed_forms as cf
+from .profiles import Profile
+from .quadrature import moments
+
+__all__ = [
+    "APPLICABLE_MODELS",
+    "DEFAULT_NU",
+    "MODELS",
+    "MODULI",
+    "Compliance",
+    "OutOfPlane",
+    "applicable_models",
+    "compliance",
+    "stiffness",
+]
+
+#: model names accepted by :func:`compliance` and :func:`stiffness`
+MODELS: tuple[str, ...] = ("quadrature", "lobontiu", "paros-weisbord", "paros-weisbord-simplified", "wu-zhou")
+#: modulus options: plane stress (E) or a wide hinge (E / (1 - nu^2))
+MODULI: tuple[str, ...] = ("plane-stress", "wide")
+#: Poisson's ratio used when none is given and one is needed (shear, wide modulus, torsion)
+DEFAULT_NU = 0.3
+
+APPLICABLE_MODELS: dict[str, tuple[str, ...]] = {
+    "circular": MODELS,
+    "elliptical": ("quadrature", "lobontiu"),
+    "corner-filleted": ("quadrature", "lobontiu"),
+    "leaf": ("quadrature", "lobontiu"),
+    "parabolic": ("quadrature",),
+    "hyperbolic": ("quadrature",),
+    "custom": ("quadrature",),
+}
+
+_SOURCES = {
+    "quadrature": "Gauss-Legendre quadrature of the Euler-Bernoulli/Timoshenko integrals (exact beam theory)",
+    "lobontiu": "Lobontiu closed forms (Compliant Mechanisms: Design of Flexure Hinges, CRC 2002)",
+    "paros-weisbord": "Paros & Weisbord 1965 full formula (Machine Design 37)",
+    "paros-weisbord-simplified": "Paros & Weisbord 1965 simplified, t << R (Machine Design 37)",
+    "wu-zhou": "Wu & Zhou 2002 (Rev. Sci. Instrum. 73, 3101)",
+}
+_ANGULAR_ONLY = {
+    "paros-weisbord": cf.paros_weisbord_angular,
+    "paros-weisbord-simplified": cf.paros_weisbord_simplified_angular,
+    "wu-zhou": cf.wu_zhou_angular,
+}
+
+
+def applicable_models(profile_type: str) -> tuple[str, ...]:
+    """The model names that apply to a profile type (``"quadrature"`` applies to all)."""
+    return APPLICABLE_MODELS[profile_type]
+
+
+def _model_name(model: str, profile: Profile) -> str:
+    key = str(model).strip().lower().replace("_", "-").replace(" ", "-")
+    aliases = {"pw": "paros-weisbord", "pw-simplified": "paros-weisbord-simplified",
+               "paros-weisbord-full": "paros-weisbord", "wuzhou": "wu-zhou", "numerical": "quadrature"}
+    key = aliases.get(key, key)
+    if key not in MODELS:
+        raise InputError(f"unknown hinge model {model!r}; models are: {', '.join(MODELS)}")
+    allowed = APPLICABLE_MODELS[profile.type]
+    if key not in allowed:
+        raise InputError(f"hinge model {key!r} does not apply to a {profile.type} hinge; "
+                         f"models for {profile.type}: {', '.join(allowed)}")
+    return key
+
+
+def _positive(name: str, value, upper=None):
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"hinge {name} = {value!r} is not a number") from None
+    if not (np.all(np.isfinite(array)) and np.all(array > 0)):
+        raise InputError(f"hinge {name} = {value!r}, must be > 0 and finite")
+    return float(array) if array.ndim == 0 else array
+
+
+def _poisson(nu):
+    if nu is None:
+        return DEFAULT_NU, True
+    array = np.asarray(nu, dtype=float)
+    if not (np.all(np.isfinite(array)) and np.all(array > -1.0) and np.all(array < 0.5)):
+        raise InputError(f"hinge nu = {nu!r}, must be in (-1, 0.5)")
+    return (float(array) if array.ndim == 0 else array), False
+
+
+def _modulus_name(modulus: str) -> str:
+    key = str(modulus).strip().lower().replace("_", "-").replace(" ", "-")
+    key = {"plane-strain": "wide", "planestress": "plane-stress", "stress": "plane-stress"}.get(key, key)
+    if key not in MODULI:
+        raise InputError(f"unknown modulus option {modulus!r}; options are: plane-stress (E), "
+                         "wide (E/(1 - nu^2))")
+    return key
+
+
+def _show(value, unit: str) -> str:
+    return f"{float(value):.6g} {unit}" if np.ndim(value) == 0 else f"(array {np.shape(value)}) {unit}"
+
+
+def _angular(profile: Profile, model: str, E_in, b):
+    prm = profile.params
+    if model in _ANGULAR_ONLY:
+        return cf.blockwise(_ANGULAR_ONLY[model], E_in, b, prm["R"], prm["t"])
+    if model == "lobontiu":
+        if profile.type == "circular":
+            return cf.blockwise(cf.lobontiu_circular_angular, E_in, b, prm["R"], prm["t"])
+        if profile.type == "elliptical":
+            return cf.blockwise(_elliptical_angular, E_in, b, prm["a"], prm["c"], prm["t"])
+        if profile.type == "corner-filleted":
+            return cf.blockwise(_corner_filleted_angular, E_in, b, prm["l"], prm["r"], prm["t"])
+        return 12.0 * prm["l"] / (E_in * b * prm["t"] ** 3)
+    return 12.0 / (E_in * b) * moments(profile)["h3_0"]
+
+
+def _elliptical_angular(E, b, a, c, t):
+    return a / c * cf.lobontiu_circular_angular(E, b, c, t)
+
+
+def _corner_filleted_angular(E, b, l, r, t):
+    return 12.0 * (l - 2.0 * r) / (E * b * t**3) + cf.lobontiu_circular_angular(E, b, r, t)
+
+
+def _closed_in_plane(profile: Profile, E_in, G, b):
+    prm = profile.params
+    if profile.type == "circular":
+        return cf.blockwise(cf.lobontiu_circular_in_plane, E_in, G, b, prm["R"], prm["t"])
+    if profile.type == "elliptical":
+        return cf.blockwise(cf.elliptical_in_plane, E_in, G, b, prm["a"], prm["c"], prm["t"])
+    if profile.type == "corner-filleted":
+        return cf.blockwise(cf.corner_filleted_in_plane, E_in, G, b, prm["l"], prm["r"], prm["t"])
+    return cf.blockwise(cf.leaf_in_plane, E_in, G, b, prm["l"], prm["t"])
+
+
+@dataclass(frozen=True, eq=False)
+class OutOfPlane:
+    """Out-of-plane compliances at the free end (rows [u_z, theta_x, theta_y], columns [F_z, M_x, M_y]).
+
+    ``C_z_Fz = 12/(E) int s^2 dx/(h b^3) + alpha/(G b) int dx/h``, ``C_z_My = C_thy_Fz = -12/E int s dx/(h
+    b^3)`` (negative in the right-handed frame: F_z along +z tilts the free end about -y),
+    ``C_thy_My = 12/E int dx/(h b^3)``, ``C_thx_Mx = int dx/(G J(h, b))`` with J the Saint-Venant torsion
+    constant of the h x b rectangle (:func:`flexdyn.hinges.quadrature.torsion_constant`).
+    """
+
+    C_z_Fz: np.ndarray
+    C_z_My: np.ndarray
+    C_thy_My: np.ndarray
+    C_thx_Mx: np.ndarray
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """(..., 3, 3) out-of-plane compliance, rows [u_z, theta_x, theta_y], columns [F_z, M_x, M_y]."""
+        zero = np.zeros_like(self.C_z_Fz)
+        rows = [[self.C_z_Fz, zero, self.C_z_My], [zero, self.C_thx_Mx, zero],
+                [self.C_z_My, zero, self.C_thy_My]]
+        return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+
+@dataclass(frozen=True, eq=False)
+class Compliance:
+    """Free-end compliance of a hinge (other end clamped), SI units, arrays of the broadcast shape.
+
+    Attributes
+    ----------
+    C_x_Fx, C_y_Fy, C_thz_Fy, C_thz_Mz : ndarray
+        Axial (m/N), transverse with shear (m/N), coupling (rad/N = m/(N m), equal to C_y,Mz) and angular
+        (rad/(N m)) compliances.
+    model, modulus : str
+        Hinge model and modulus option used.
+    E_in_plane, G : float or ndarray
+        The modulus used for in-plane terms (E or E/(1 - nu^2)) and the shear modulus E/(2(1 + nu)), Pa.
+    assumptions : tuple of str
+        Everything a report should state about how the numbers were obtained.
+    """
+
+    profile: Profile = field(repr=False)
+    model: str
+    modulus: str
+    E: object
+    E_in_plane: object
+    G: object
+    nu: object
+    b: object
+    C_x_Fx: np.ndarray
+    C_y_Fy: np.ndarray
+    C_thz_Fy: np.ndarray
+    C_thz_Mz: np.ndarray
+    assumptions: tuple[str, ...]
+
+    @property
+    def C_y_Mz(self) -> np.ndarray:
+        """Transverse displacement per end moment, m/(N m) (= C_thz,Fy by Maxwell reciprocity)."""
+        return self.C_thz_Fy
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """Rotational stiffness K = 1/C_thz,Mz, N m/rad."""
+        return 1.0 / self.C_thz_Mz
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """(..., 3, 3) in-plane compliance, rows [u_x, u_y, theta_z], columns [F_x, F_y, M_z]."""
+        cx, cy, cc, ct = np.broadcast_arrays(self.C_x_Fx, self.C_y_Fy, self.C_thz_Fy, self.C_thz_Mz)
+        zero = np.zeros_like(cx)
+        rows = [[cx, zero, zero], [zero, cy, cc], [zero, cc, ct]]
+        return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+    @cached_property
+    def out_of_plane(self) -> OutOfPlane:
+        """Out-of-plane compliances (computed by quadrature on first access)."""
+        m = moments(self.profile, b=self.b)
+        b3 = np.asarray(self.b, float) ** 3
+        alpha = cf.SHEAR_COEFFICIENT
+        return OutOfPlane(
+            C_z_Fz=12.0 / (self.E * b3) * m["h1_2"] + alpha / (self.G * self.b) * m["h1_0"],
+            C_z_My=-12.0 / (self.E * b3) * m["h1_1"],
+            C_thy_My=12.0 / (self.E * b3) * m["h1_0"],
+            C_thx_Mx=m["torsion"] / self.G,
+        )
+
+    def plot(self, ax=None, x=None, xlabel: str = "hinge index"):
+        """Plot the rotational stiffness (N mm/rad): a bar for one hinge, a curve over ``x`` for a sweep.
+
+        Returns the matplotlib Axes.
+        """
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(5, 3.5))
+        K = np.ravel(self.stiffness) * 1e3
+        if K.size == 1:
+            ax.bar([self.model], K, color="0.5")
+        else:
+            ax.plot(np.arange(K.size) if x is None else np.ravel(x), K, "k-")
+            ax.set_xlabel(xlabel)
+        ax.set_ylabel("K (N mm/rad)")
+        ax.set_title(f"{self.profile.type} hinge, {self.model}, {self.modulus}")
+        return ax
+
+
+def _materials(profile, E, b, nu, modulus):
+    E = _positive("E", E)
+    b = _positive("b", b)
+    nu_value, defaulted = _poisson(nu)
+    modulus = _modulus_name(modulus)
+    E_in = E if modulus == "plane-stress" else E / (1.0 - np.asarray(nu_value) ** 2)
+    G = E / (2.0 * (1.0 + np.asarray(nu_value)))
+    return E, b, nu_value, defaulted, modulus, E_in, G
+
+
+def compliance(profile: Profile, E, b, nu=None, model: str = "quadrature",
+               modulus: str = "plane-stress") -> Compliance:
+    """In-plane compliance matrix (and, lazily, the out-of-plane terms) of a hinge at its free end.
+
+    Parameters
+    ----------
+    profile : Profile
+        From :func:`flexdyn.hinges.make_profile`; its parameter arrays broadcast with ``E``, ``b``, ``nu``.
+    E : float or array_like
+        Young's modulus, Pa.
+    b : float or array_like
+        Out-of-plane width, m.
+    nu : float or array_like, optional
+        Poisson's ratio, for the shear modulus, the wide modulus and torsion; default 0.3 (stated in
+        ``assumptions``).
+    model : str
+        One of :data:`MODELS` that applies to the profile type (:data:`APPLICABLE_MODELS`). A model that gives
+        only C_thz,Mz takes the other terms from quadrature, as ``assumptions`` says.
+    modulus : {"plane-stress", "wide"}
+        In-plane modulus E (thin plate, plane stress) or E/(1 - nu^2) (wide hinge, b >> t).
+
+    Returns
+    -------
+    Compliance
+
+    Raises
+    ------
+    InputError
+        Unknown or inapplicable model, unknown modulus option, non-positive E or b, nu outside (-1, 0.5).
+    """
+    model = _model_name(model, profile)
+    E, b, nu_value, nu_defaulted, modulus, E_in, G = _materials(profile, E, b, nu, modulus)
+    alpha = cf.SHEAR_COEFFICIENT
+    notes = [f"hinge model: {model}: {_SOURCES[model]}"]
+    if model == "lobontiu":
+        terms = {k: np.asarray(v) for k, v in _closed_in_plane(profile, E_in, G, b).items()}
+        notes.append("all in-plane terms closed form")
+    else:
+        m = moments(profile)
+        terms = {
+            "C_x_Fx": m["h1_0"] / (E_in * b),
+            "C_y_Fy": 12.0 / (E_in * b) * m["h3_2"] + alpha / (G * b) * m["h1_0"],
+            "C_thz_Fy": 12.0 / (E_in * b) * m["h3_1"],
+            "C_thz_Mz": 12.0 / (E_in * b) * m["h3_0"],
+        }
+        if model != "quadrature":
+            terms["C_thz_Mz"] = _angular(profile, model, E_in, b)
+            notes.append(f"{model} gives only C_thz,Mz; C_x,Fx, C_y,Fy and C_thz,Fy = C_y,Mz from quadrature")
+    if modulus == "plane-stress":
+        notes.append(f"modulus: plane stress, E = {_show(E, 'Pa')}")
+    else:
+        notes.append(f"modulus: wide hinge (plane strain), E/(1 - nu^2) = {_show(E_in, 'Pa')}")
+    notes += [
+        f"nu = {_show(nu_value, '').strip()}" + (" (default, not given)" if nu_defaulted else ""),
+        f"Euler-Bernoulli bending; Timoshenko shear in C_y,Fy with coefficient alpha = 6/5, "
+        f"G = E/(2(1 + nu)) = {_show(G, 'Pa')}",
+        "free end at x = +l/2, other end clamped; rows [u_x, u_y, theta_z], columns [F_x, F_y, M_z]",
+        "out-of-plane terms by quadrature with E (not the wide modulus); torsion: Saint-Venant constant of "
+        "the local h x b rectangle, warping restraint neglected",
+    ]
+    shape = np.broadcast_shapes(*(np.shape(v) for v in terms.values()))
+    terms = {k: np.broadcast_to(np.asarray(v, float), shape).copy() for k, v in terms.items()}
+    return Compliance(profile=profile, model=model, modulus=modulus, E=E, E_in_plane=E_in, G=G, nu=nu_value,
+                      b=b, assumptions=tuple(notes), **terms)
+
+
+def stiffness(profile: Profile, E, b, nu=None, model: str = "quadrature", modulus: str = "plane-stress"):
+    """Rotational stiffness K = 1/C_thz,Mz of a hinge, N m/rad (array of the broadcast shape).
+
+    Only the angular term is evaluated, so closed-form models cost a few array operations per hinge.
+    ``nu`` matters only for ``modulus="wide"`` (default 0.3).
+
+    >>> from flexdyn.hinges import make_profile
+    >>> p = make_profile("corner-filleted", l=10e-3, r=1e-3, t=0.6e-3)
+    >>> round(float(stiffness(p, E=205e9, b=10e-3, model="lobontiu")) * 1e3, 1)   # N mm/rad
+    4172.8
+    """
+    model = _model_name(model, profile)
+    _, b, _, _, _, E_in, _ = _materials(profile, E, b, nu, modulus)
+    return 1.0 / np.asarray(_angular(profile, model, E_in, b))
