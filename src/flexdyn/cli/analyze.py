@@ -1,0 +1,181 @@
+"""``flexdyn analyze``: PRB model of a mechanism: degrees of freedom, modes, K_eq/J_eq, static behaviour."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from ..errors import InputError
+from ._common import console, print_json
+
+__all__ = ["analysis", "register"]
+
+
+def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -> tuple[dict, object, object]:
+    """Everything ``analyze`` reports, as a JSON-ready dict, plus the model and the modal result."""
+    from .. import prb
+
+    model = prb.build(mech, hinge_model=hinge_model)
+    modes = prb.modal(model)
+    data: dict = {
+        "mechanism": mech.name, "source": mech.source, "hinge_model": model.hinge_model, "dof": model.dof,
+        "coordinates": list(model.coordinates),
+        "modes": [{"frequency": float(f), "damping_ratio": float(z),
+                   "effective_mass": {p: float(m[i]) for p, m in modes.effective_mass.items()}}
+                  for i, (f, z) in enumerate(zip(modes.frequencies, modes.damping_ratios, strict=True))],
+        "hinge_stiffness": dict(model.hinge_stiffness),
+        "damping": model.damping,
+        "assumptions": list(model.assumptions),
+    }
+    if model.dof == 1:
+        eq = prb.equivalent(model)
+        data.update(eq.to_dict())
+        data["damping_ratio"] = eq.damping_ratio
+    real_ports = [p for p in model.ports if model.port_units[p] == "m"]
+    if real_ports:
+        st = prb.static(model, safety_factor=safety_factor)
+        data["static"] = {
+            "load": st.load, "port_stiffness": st.port_stiffness,
+            "amplification": {f"{i}->{o}": v for (i, o), v in st.amplification.items()},
+            "hinge_rotations": st.hinge_rotations, "hinge_stresses": st.hinge_stresses,
+            "stroke": st.stroke, "allowable_rotation": st.details["allowable_rotation"],
+        }
+    return data, model, modes
+
+
+def _print(data: dict) -> None:
+    console.print(f"[bold]{escape(data['mechanism'])}[/bold]  ({escape(data['source'])})")
+    coordinates = escape(", ".join(data["coordinates"][:6]) + (" ..." if data["dof"] > 6 else ""))
+    console.print(f"hinge model: {data['hinge_model']}   degrees of freedom: {data['dof']}   "
+                  f"coordinates: {coordinates}")
+    table = Table(title="Modes", show_edge=False)
+    table.add_column("mode", justify="right")
+    table.add_column("f_n (Hz)", justify="right")
+    table.add_column("zeta", justify="right")
+    ports = list(data["modes"][0]["effective_mass"]) if data["modes"] else []
+    for p in ports:
+        table.add_column(escape(f"m_eff[{p}] (kg)"), justify="right")
+    for i, mode in enumerate(data["modes"][:12]):
+        cells = [str(i + 1), f"{mode['frequency']:.5g}", f"{mode['damping_ratio']:.4g}"]
+        cells += [f"{mode['effective_mass'][p]:.4g}" for p in ports]
+        table.add_row(*cells)
+    console.print(table)
+    if len(data["modes"]) > 12:
+        console.print(f"... {len(data['modes']) - 12} more modes (see --json)")
+    if "K_eq" in data:
+        unit_k, unit_j = ("N m/rad", "kg m^2") if data["unit"] == "rad" else ("N/m", "kg")
+        console.print(f"K_eq = {data['K_eq']:.6g} {unit_k}   J_eq = {data['J_eq']:.6g} {unit_j}   about "
+                      f"{escape(data['coordinate'])};  f_n = {data['natural_frequency']:.5g} Hz")
+        kt = Table(title="K_eq = sum K_i (d theta_i/dq)^2", show_edge=False)
+        for c in ("element", "K_i", "d theta_i/dq", "coefficient", "contribution", "share"):
+            kt.add_column(c, justify="right")
+        for name, part in data["K_eq_breakdown"].items():
+            kt.add_row(escape(name), f"{part['stiffness']:.6g}", f"{part['ratio']:.5g}", f"{part['coefficient']:.5g}",
+                       f"{part['contribution']:.6g}", f"{100 * part['contribution'] / data['K_eq']:.1f} %")
+        console.print(kt)
+        jt = Table(title="J_eq breakdown", show_edge=False)
+        jt.add_column("element")
+        jt.add_column("contribution", justify="right")
+        jt.add_column("share", justify="right")
+        for name, value in data["J_eq_breakdown"].items():
+            jt.add_row(escape(name), f"{value:.6g}", f"{100 * value / data['J_eq']:.1f} %")
+        console.print(jt)
+    if "static" in data:
+        st = data["static"]
+        console.print("[bold]Static[/bold] (every other port free)")
+        for p, k in st["port_stiffness"].items():
+            stroke = st["stroke"].get(p)
+            extra = f"   stroke {stroke * 1e6:.4g} um (safety factor {st['load']['safety_factor']:g})" \
+                if stroke else ""
+            console.print(f"  port {escape(p)}: stiffness {k:.6g} N/m{extra}")
+        for key, value in st["amplification"].items():
+            console.print(f"  amplification {escape(key)}: {value:.6g}")
+    console.print("assumptions: " + escape("; ".join(data["assumptions"])))
+
+
+def _figures(folder: Path, model, modes) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..prb.plots import draw_mechanism, draw_modes
+
+    written = []
+    if model.hinge_model != "lumped":
+        ax = draw_mechanism(model.mechanism)
+        for ext in ("png", "svg"):
+            ax.figure.savefig(folder / f"mechanism.{ext}", dpi=150)
+            written.append(f"mechanism.{ext}")
+        plt.close(ax.figure)
+        fig = draw_modes(model, modes)
+        for ext in ("png", "svg"):
+            fig.savefig(folder / f"modes.{ext}", dpi=150)
+            written.append(f"modes.{ext}")
+        plt.close(fig)
+    real_ports = [p for p in model.ports if model.port_units[p] == "m"]
+    positive = modes.frequencies[modes.frequencies > 0]
+    if real_ports and positive.size:
+        from .. import prb
+
+        source = "input" if "input" in real_ports else real_ports[0]
+        f = np.geomspace(positive[0] / 10, positive[-1] * 3, 800)
+        fig = prb.frf(model, [source], real_ports, f).plot()
+        fig.suptitle(f"{model.mechanism.name}: receptance from '{source}'", fontsize=9)
+        for ext in ("png", "svg"):
+            fig.savefig(folder / f"frf.{ext}", dpi=150)
+            written.append(f"frf.{ext}")
+        plt.close(fig)
+    ax = modes.plot()
+    for ext in ("png", "svg"):
+        ax.figure.savefig(folder / f"frequencies.{ext}", dpi=150)
+        written.append(f"frequencies.{ext}")
+    plt.close(ax.figure)
+    return written
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def analyze(
+        file: str = typer.Argument(..., help="Mechanism description (TOML path) or a shipped example name."),
+        hinge_model: str = typer.Option(None, "--hinge-model", help="prb (revolute + torsional spring) or "
+                                        "compliance (3-DOF elastic hinge); default: the file's."),
+        json_output: bool = typer.Option(False, "--json", help="Print machine-readable results (SI units)."),
+        out: Path = typer.Option(None, "--out", help="Folder for figures (mechanism, mode shapes) and JSON."),
+        safety_factor: float = typer.Option(2.0, "--safety-factor",
+                                            help="Allowable stress = yield / this (for the stroke)."),
+    ) -> None:
+        """PRB analysis: degrees of freedom, natural frequencies, K_eq and J_eq with breakdown, statics."""
+        from ..mechanism import load
+
+        if hinge_model is not None and hinge_model not in ("prb", "compliance"):
+            raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
+        mech = load(file, hinge_model=hinge_model)
+        data, model, modes = analysis(mech, hinge_model, safety_factor)
+        if out is not None:
+            import json
+
+            from ..outputs import output_folder
+            from ._common import to_jsonable
+
+            with output_folder(out) as staging:
+                files = _figures(staging, model, modes)
+                (staging / "analysis.json").write_text(json.dumps(to_jsonable(data), indent=2))
+                with open(staging / "mode_shapes.csv", "w", newline="") as handle:
+                    writer = csv.writer(handle)
+                    writer.writerow(["coordinate"] + [f"mode {i + 1} ({f:.6g} Hz)"
+                                                      for i, f in enumerate(modes.frequencies)])
+                    for name, row in zip(model.coordinates, modes.shapes, strict=True):
+                        writer.writerow([name, *(f"{v:.12g}" for v in row)])
+            data["files"] = [str(Path(out) / f) for f in [*files, "analysis.json", "mode_shapes.csv"]]
+        if json_output:
+            print_json(data)
+        else:
+            _print(data)
+            if out is not None:
+                console.print(f"wrote {len(data['files'])} files to {out}")

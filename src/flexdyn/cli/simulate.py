@@ -1,0 +1,192 @@
+"""``flexdyn simulate``: exact linear (and optionally large-rotation) time response at the ports.
+
+Excitation syntax (``--excite``, repeatable; quantities with units, bare numbers are SI; on a rotational
+channel such as a lumped model's coordinate, forces are torques in N m and displacements in rad)::
+
+    step:PORT:F[:START]                  force F from START (default 0) on
+    pulse:PORT:F:DURATION[:START]        rectangular pulse, e.g. "pulse:input:10 N:2 ms"
+    harmonic:PORT:F:FREQUENCY[:START]    F sin(2 pi f (t - START)), e.g. "harmonic:input:1 N:50 Hz"
+    initial-displacement:PORT:X          released from the static shape with X at the port
+    initial-velocity:PORT:V              started by an impulse giving V at the port
+    file:PORT:PATH                       sampled force: CSV with columns time (s), force (N); header allowed
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from ..errors import InputError
+from ..units import to_si
+from ._common import console, print_json
+
+__all__ = ["parse_excitation", "read_signal", "register"]
+
+_KINDS = {"step": 1, "pulse": 2, "harmonic": 2, "initial-displacement": 1, "initial-velocity": 1, "file": 1}
+
+
+def read_signal(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """Two numeric columns (time in s, force in N) from a CSV file; a header line is skipped."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise InputError(f"signal file {path}: cannot be read ({error.strerror})") from None
+    rows = []
+    for number, line in enumerate(csv.reader(text.splitlines()), start=1):
+        if not line or not "".join(line).strip() or line[0].lstrip().startswith("#"):
+            continue
+        try:
+            rows.append([float(line[0]), float(line[1])])
+        except (ValueError, IndexError):
+            if rows or number > 1:
+                raise InputError(f"signal file {path}, line {number}: expected two numbers (time s, force N), "
+                                 f"got {','.join(line)!r}") from None
+    if len(rows) < 2:
+        raise InputError(f"signal file {path}: needs at least two samples")
+    data = np.array(rows)
+    return data[:, 0], data[:, 1]
+
+
+def parse_excitation(spec: str, units: dict[str, str]):
+    """An :class:`~flexdyn.prb.Excitation` from ``KIND:PORT:ARGS`` (see the module docstring)."""
+    from ..prb import Excitation
+
+    head = spec.split(":", 2)
+    if len(head) < 3:
+        raise InputError(f"--excite {spec!r}: expected KIND:PORT:VALUE..., e.g. 'pulse:input:10 N:2 ms'")
+    kind, port = head[0].strip().lower(), head[1].strip()
+    if kind not in _KINDS:
+        raise InputError(f"--excite {spec!r}: unknown kind {kind!r}; use one of {', '.join(_KINDS)}")
+    if port not in units:
+        raise InputError(f"--excite {spec!r}: no port {port!r} (ports: {', '.join(units) or 'none'})")
+    rotational = units[port] == "rad"
+    force_unit, length_unit = ("N*m", "rad") if rotational else ("N", "m")
+    if kind == "file":
+        t, f = read_signal(head[2].strip())
+        return Excitation("signal", port, samples=(t, f))
+    args = [a.strip() for a in head[2].split(":")]
+    need = _KINDS[kind]
+    if not need <= len(args) <= need + (0 if kind.startswith("initial") else 1):
+        raise InputError(f"--excite {spec!r}: {kind} takes {need} value(s)"
+                         + ("" if kind.startswith("initial") else " and an optional start time"))
+    where = f"--excite {spec!r}"
+    if kind == "initial-displacement":
+        return Excitation(kind, port, float(to_si(args[0], length_unit, name=f"{where} displacement")))
+    if kind == "initial-velocity":
+        return Excitation(kind, port, float(to_si(args[0], f"{length_unit}/s", name=f"{where} velocity")))
+    amplitude = float(to_si(args[0], force_unit, name=f"{where} force"))
+    start = float(to_si(args[need], "s", name=f"{where} start")) if len(args) > need else 0.0
+    if kind == "step":
+        return Excitation("step", port, amplitude, start=start)
+    if kind == "pulse":
+        return Excitation("pulse", port, amplitude, duration=float(to_si(args[1], "s", name=f"{where} duration")),
+                          start=start)
+    return Excitation("harmonic", port, amplitude, frequency=float(to_si(args[1], "Hz", name=f"{where} frequency")),
+                      start=start)
+
+
+def _summary(results: dict) -> list[dict]:
+    rows = []
+    for label, r in results.items():
+        for c in r.displacement:
+            rows.append({"model": label, "channel": c, "unit": r.units.get(c, "m"),
+                         "max_abs_displacement": float(np.abs(r.displacement[c]).max()),
+                         "max_abs_velocity": float(np.abs(r.velocity[c]).max()),
+                         "max_abs_acceleration": float(np.abs(r.acceleration[c]).max()),
+                         "final_displacement": float(r.displacement[c][-1])})
+    return rows
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def simulate(
+        file: str = typer.Argument(..., help="Mechanism description (TOML path) or a shipped example name."),
+        excite: list[str] = typer.Option(..., "--excite", help="KIND:PORT:VALUES, e.g. 'pulse:input:10 N:2 ms' "
+                                         "(repeatable; see the command's docs)."),
+        duration: str = typer.Option(None, "--duration", help="Simulated time, e.g. '0.5 s' (default: 20 periods "
+                                     "of the first mode)."),
+        samples: int = typer.Option(4001, "--samples", help="Number of output times (uniform from 0)."),
+        hinge_model: str = typer.Option(None, "--hinge-model", help="prb or compliance (default: the file's)."),
+        nonlinear: bool = typer.Option(False, "--nonlinear", help="Also run the large-rotation PRB simulation."),
+        out: Path = typer.Option(None, "--out", help="Folder for response.csv and figures of x, v, a."),
+        json_output: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
+    ) -> None:
+        """Time response at the ports: exact for the linear model; --nonlinear adds large rotations."""
+        from .. import prb
+        from ..mechanism import load
+
+        if hinge_model is not None and hinge_model not in ("prb", "compliance"):
+            raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
+        if samples < 2:
+            raise InputError(f"--samples {samples}: need at least 2")
+        mech = load(file, hinge_model=hinge_model)
+        model = prb.build(mech, hinge_model=hinge_model)
+        excitations = [parse_excitation(s, model.port_units) for s in excite]
+        if duration is None:
+            f1 = float(prb.modal(model, n_modes=1).frequencies[0])
+            if not f1 > 0:
+                raise InputError("--duration is needed: the first mode has zero frequency")
+            total = 20.0 / f1
+        else:
+            total = float(to_si(duration, "s", name="--duration"))
+            if not total > 0:
+                raise InputError(f"--duration {duration!r}: must be > 0")
+        t = np.linspace(0.0, total, samples)
+        results = {"linear": prb.response(model, excitations, t)}
+        if nonlinear:
+            results["nonlinear"] = prb.simulate_nonlinear(model, excitations, t)
+        data = {"mechanism": mech.name, "hinge_model": model.hinge_model, "duration": total,
+                "samples": samples, "excitations": [e.describe() for e in excitations],
+                "methods": {k: r.method for k, r in results.items()}, "channels": _summary(results)}
+        if nonlinear:
+            lin, non = results["linear"], results["nonlinear"]
+            data["nonlinear_vs_linear"] = {
+                c: float(np.abs(non.displacement[c] - lin.displacement[c]).max()
+                         / max(np.abs(lin.displacement[c]).max(), 1e-300)) for c in lin.displacement}
+        if out is not None:
+            import matplotlib
+
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+
+            from ..outputs import output_folder
+
+            with output_folder(out) as staging:
+                files = []
+                for label, r in results.items():
+                    name = "response" if label == "linear" else f"response_{label}"
+                    r.to_csv(staging / f"{name}.csv")
+                    fig = r.plot()
+                    for ext in ("png", "svg"):
+                        fig.savefig(staging / f"{name}.{ext}", dpi=150)
+                    plt.close(fig)
+                    files += [f"{name}.csv", f"{name}.png", f"{name}.svg"]
+            data["files"] = [str(Path(out) / f) for f in files]
+        if json_output:
+            print_json(data)
+            return
+        console.print(f"[bold]{escape(mech.name)}[/bold]: {escape(', '.join(data['excitations']))}; {total:.4g} s, "
+                      f"{samples} samples")
+        for label, method in data["methods"].items():
+            console.print(f"  {label}: {escape(method)}")
+        table = Table(show_edge=False)
+        for c in ("model", "channel", "max |x|", "max |v|", "max |a|", "x(end)"):
+            table.add_column(c, justify="right")
+        for row in data["channels"]:
+            u = row["unit"]
+            table.add_row(row["model"], escape(row["channel"]), f"{row['max_abs_displacement']:.5g} {u}",
+                          f"{row['max_abs_velocity']:.5g} {u}/s", f"{row['max_abs_acceleration']:.5g} {u}/s^2",
+                          f"{row['final_displacement']:.5g} {u}")
+        console.print(table)
+        if nonlinear:
+            for c, v in data["nonlinear_vs_linear"].items():
+                console.print(f"  nonlinear vs linear at {escape(c)}: max difference {100 * v:.3g} % of the "
+                              "linear peak")
+        if out is not None:
+            console.print(f"wrote {len(data['files'])} files to {out}")

@@ -1,0 +1,388 @@
+"""Assembly of the linear PRB model ``M z'' + C z' + K z = B f`` of a mechanism.
+
+:func:`build` turns a :class:`flexdyn.mechanism.Mechanism` into a :class:`LinearModel`:
+
+- ``hinge_model="prb"``: revolute joints with torsional springs and dampers; the body coordinates are reduced
+  to the independent motions ``q = N z`` (null space of the joint constraints), with ``z`` chosen as hinge
+  rotations (in file order) or the names in ``coordinates``.
+- ``hinge_model="compliance"``: every hinge a 3-DOF elastic element (inverse of its full compliance matrix); no
+  constraints, the coordinates are the body coordinates ``x[body], y[body], phi[body]``.
+- a lumped description (``Mechanism.lumped``): one coordinate, ``K_eq = sum c_i K_i``, ``J`` as given.
+
+The model is linearised about the drawn configuration (small rotations). Hinge masses are neglected: the neck
+material belongs to no body (it is small next to the links; see ``docs/prb.md``).
+
+Examples
+--------
+>>> from flexdyn.prb.generators import lever
+>>> model = build(lever(ratio=3.0))
+>>> model.coordinates, model.dof
+(('theta[H1]',), 1)
+>>> float(model.ports["output"] @ [1.0] / (model.ports["input"] @ [1.0]))   # 1:3 lever
+3.0
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import InputError
+from .bodies import point_map, point_mass_matrix, rigid_mass_matrix
+from .elements import compliance_element, hinge_compliance, hinge_stiffness, revolute_rows, rotation_row
+from .kinematics import independent_coordinates, null_space
+
+__all__ = ["HINGE_MODELS", "LinearModel", "MassPart", "SpringPart", "build"]
+
+HINGE_MODELS = ("prb", "compliance")
+
+
+@dataclass(frozen=True, eq=False)
+class MassPart:
+    """One inertia contribution: ``matrix`` on the full body coordinates ``index`` (for the J_eq breakdown)."""
+
+    label: str
+    index: np.ndarray
+    matrix: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class SpringPart:
+    """One spring: energy ``stiffness (row . q)^2 / 2`` with ``row`` on the full body coordinates."""
+
+    label: str
+    row: np.ndarray
+    stiffness: float
+
+
+@dataclass(frozen=True, eq=False)
+class LinearModel:
+    """A linear model ``M z'' + C z' + K z = sum_p ports[p] F_p`` in independent coordinates ``z``.
+
+    Attributes
+    ----------
+    M, C, K : (n, n) ndarray
+        Mass, damping and stiffness matrices in the coordinates ``z``.
+    coordinates, coordinate_units : tuple of str
+        Name and unit ("rad", "m") of each coordinate.
+    ports : dict of str to (n,) ndarray
+        Row mapping ``z`` to the displacement along each port's direction; a force at the port enters the
+        equations as ``row * F``. A lumped model has its coordinate as its only port (unit "rad").
+    port_units : dict of str to str
+    hinge_rotations : dict of str to (n,) ndarray
+        Row mapping ``z`` to each hinge's relative rotation ``phi_B - phi_A``.
+    hinge_stiffness : dict of str to float
+        Rotational stiffness of each hinge used, N m/rad.
+    hinge_model : str
+        "prb", "compliance" or "lumped".
+    mechanism : Mechanism
+    basis : (m, n) ndarray
+        Full body coordinates ``q = basis @ z`` (identity for the compliance model).
+    full_coordinates : tuple of str
+        Names of the body coordinates ``x[body]``, ``y[body]``, ``phi[body]``.
+    body_offsets : dict of str to int
+        Index of ``x[body]`` in ``q`` for every moving body.
+    mass_parts, spring_parts : tuples of MassPart, SpringPart
+        The pieces of M and K on ``q`` (for the J_eq and K_eq breakdown).
+    hinge_elements : dict
+        Compliance model only: ``name -> (D, K_e, length)`` with ``D`` on ``z`` (element deformation).
+    damping : str
+        How C was made.
+    assumptions : tuple of str
+    details : dict
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    coordinates: tuple[str, ...]
+    coordinate_units: tuple[str, ...]
+    ports: dict[str, np.ndarray]
+    port_units: dict[str, str]
+    hinge_rotations: dict[str, np.ndarray]
+    hinge_stiffness: dict[str, float]
+    hinge_model: str
+    mechanism: Any
+    basis: np.ndarray
+    full_coordinates: tuple[str, ...] = ()
+    body_offsets: dict[str, int] = field(default_factory=dict)
+    mass_parts: tuple[MassPart, ...] = ()
+    spring_parts: tuple[SpringPart, ...] = ()
+    hinge_elements: dict[str, tuple[np.ndarray, np.ndarray, float]] = field(default_factory=dict)
+    damping: str = ""
+    assumptions: tuple[str, ...] = ()
+    details: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def dof(self) -> int:
+        """Number of independent coordinates."""
+        return self.M.shape[0]
+
+    def port(self, name: str) -> np.ndarray:
+        """The row of port ``name``; InputError naming the ports that exist."""
+        if name not in self.ports:
+            known = ", ".join(self.ports) or "none"
+            raise InputError(f"mechanism '{self.mechanism.name}': no port named {name!r} (ports: {known})")
+        return self.ports[name]
+
+    def state_space(self) -> tuple[np.ndarray, np.ndarray]:
+        """``A`` (2n x 2n) and ``B`` (2n x n) of ``x' = A x + B g`` with ``x = [z, z']``, ``g`` generalised force."""
+        n = self.dof
+        Minv = np.linalg.inv(self.M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ self.K, -Minv @ self.C]])
+        B = np.vstack([np.zeros((n, n)), Minv])
+        return A, B
+
+
+def build(mechanism, hinge_model: str | None = None, coordinates: list[str] | None = None) -> LinearModel:
+    """Assemble the linear model of ``mechanism``.
+
+    Parameters
+    ----------
+    mechanism : flexdyn.mechanism.Mechanism
+    hinge_model : {"prb", "compliance"}, optional
+        Defaults to ``mechanism.hinge_model``. Ignored for a lumped description.
+    coordinates : list of str, optional
+        PRB only: hinge or port names to use as independent coordinates (default: hinge rotations in file
+        order, the first that are independent).
+
+    Returns
+    -------
+    LinearModel
+    """
+    hinge_model = hinge_model or mechanism.hinge_model
+    if hinge_model not in HINGE_MODELS:
+        raise InputError(f"hinge model {hinge_model!r} is not one of: {', '.join(HINGE_MODELS)}")
+    if mechanism.lumped is not None:
+        return _build_lumped(mechanism)
+    if not mechanism.moving_bodies:
+        raise InputError(f"mechanism '{mechanism.name}': no moving body")
+
+    offsets = {b.name: 3 * i for i, b in enumerate(mechanism.moving_bodies)}
+    refs = {b.name: np.asarray(b.centroid, dtype=float) for b in mechanism.bodies}
+    n_full = 3 * len(offsets)
+    full_names = tuple(f"{axis}[{name}]" for name in offsets for axis in ("x", "y", "phi"))
+
+    def body_row(body_name: str, row3: np.ndarray) -> np.ndarray:
+        full = np.zeros(n_full)
+        if body_name in offsets:
+            full[offsets[body_name]:offsets[body_name] + 3] = row3
+        return full
+
+    def pair_rows(a: str, b: str, rows6: np.ndarray) -> np.ndarray:
+        rows6 = np.atleast_2d(rows6)
+        full = np.zeros((rows6.shape[0], n_full))
+        for name, cols in ((a, rows6[:, :3]), (b, rows6[:, 3:])):
+            if name in offsets:
+                full[:, offsets[name]:offsets[name] + 3] += cols
+        return full
+
+    port_rows_full = {}
+    for port in mechanism.ports:
+        direction = np.asarray(port.direction, dtype=float)
+        port_rows_full[port.name] = body_row(port.body, direction @ point_map(port.at, refs[port.body]))
+
+    mass_parts = _mass_parts(mechanism, offsets, refs)
+    M_full = np.zeros((n_full, n_full))
+    for part in mass_parts:
+        M_full[np.ix_(part.index, part.index)] += part.matrix
+
+    assumptions = [
+        "linearised about the drawn configuration (small rotations)",
+        "rigid links; hinge masses neglected (the neck material belongs to no body)",
+        "sensors are point masses at their ports",
+    ]
+    if mechanism.actuators:
+        assumptions.append("actuators: axial spring and damper to ground; moving mass along the actuator axis")
+
+    springs: list[SpringPart] = []
+    dampers: list[tuple[np.ndarray, float]] = []
+    rotation_rows_full: dict[str, np.ndarray] = {}
+    stiffness_used: dict[str, float] = {}
+    constraints: list[np.ndarray] = []
+    elements_full: dict[str, tuple[np.ndarray, np.ndarray, float]] = {}
+    compliance_models: set[str] = set()
+    for hinge in mechanism.hinges:
+        a, b = hinge.between
+        if a not in offsets and b not in offsets:
+            assumptions.append(f"hinge '{hinge.name}' joins two fixed bodies and is ignored")
+            continue
+        row = pair_rows(a, b, rotation_row())[0]
+        rotation_rows_full[hinge.name] = row
+        if hinge.damping:
+            dampers.append((row, float(hinge.damping)))
+        if hinge_model == "prb":
+            k = hinge_stiffness(hinge, mechanism)
+            stiffness_used[hinge.name] = k
+            springs.append(SpringPart(f"hinge {hinge.name}", row, k))
+            constraints.append(pair_rows(a, b, revolute_rows(hinge.at, refs[a], refs[b])))
+        else:
+            matrix, length, used = hinge_compliance(hinge, mechanism)
+            if hinge.stiffness is not None:
+                assumptions.append(f"hinge '{hinge.name}': its given stiffness is used by the prb model only; "
+                                   "the compliance model takes the full matrix of its profile")
+            compliance_models.add(used)
+            stiffness_used[hinge.name] = 1.0 / matrix[2, 2]
+            D, K_e = compliance_element(matrix, length, hinge.axis, hinge.at, refs[a], refs[b])
+            elements_full[hinge.name] = (pair_rows(a, b, D), K_e, length)
+    for actuator in mechanism.actuators:
+        row = port_rows_full[actuator.port]
+        springs.append(SpringPart(f"actuator {actuator.name}", row, float(actuator.stiffness)))
+        if actuator.damping:
+            dampers.append((row, float(actuator.damping)))
+
+    K_full = np.zeros((n_full, n_full))
+    for spring in springs:
+        K_full += spring.stiffness * np.outer(spring.row, spring.row)
+    for D, K_e, _ in elements_full.values():
+        K_full += D.T @ K_e @ D
+    C_full = np.zeros((n_full, n_full))
+    for row, c in dampers:
+        C_full += c * np.outer(row, row)
+
+    if hinge_model == "prb":
+        jacobian = np.vstack(constraints) if constraints else np.zeros((0, n_full))
+        N = null_space(jacobian)
+        if N.shape[1] == 0:
+            raise InputError(f"mechanism '{mechanism.name}': the joints lock every body (0 degrees of freedom)")
+        names = [h.name for h in mechanism.hinges if h.name in rotation_rows_full]
+        candidates = [(f"theta[{n}]", "rad", rotation_rows_full[n]) for n in names]
+        candidates += [(f"u[{p}]", "m", r) for p, r in port_rows_full.items()]
+        if coordinates:
+            by_key = {c[0][c[0].index("[") + 1:-1]: c for c in candidates}
+            unknown = [c for c in coordinates if c not in by_key]
+            if unknown:
+                raise InputError(f"coordinates {unknown}: not a hinge or port of '{mechanism.name}'")
+            candidates = [by_key[c] for c in coordinates]
+        basis, chosen = independent_coordinates(N, np.array([c[2] for c in candidates]))
+        if len(chosen) == N.shape[1]:
+            coord_names = tuple(candidates[i][0] for i in chosen)
+            coord_units = tuple(candidates[i][1] for i in chosen)
+        elif coordinates:
+            raise InputError(f"coordinates {coordinates} do not describe the {N.shape[1]} independent motions "
+                             f"of '{mechanism.name}'")
+        else:
+            coord_names = tuple(f"z{i + 1}" for i in range(N.shape[1]))
+            coord_units = ("-",) * N.shape[1]
+        assumptions.insert(0, "hinge model prb: revolute joint and torsional spring at each neck centre")
+    else:
+        basis = np.eye(n_full)
+        coord_names, coord_units = full_names, tuple("rad" if n.startswith("phi") else "m" for n in full_names)
+        assumptions.insert(0, "hinge model compliance: each hinge a 3-DOF elastic element from its full "
+                              f"compliance matrix ({', '.join(sorted(compliance_models))}), no constraints")
+
+    M = _symmetric(basis.T @ M_full @ basis)
+    K = _symmetric(basis.T @ K_full @ basis)
+    C_dampers = _symmetric(basis.T @ C_full @ basis)
+    _check_mass(M, mechanism)
+    C, damping_text = _damping(mechanism.damping, M, K, C_dampers, bool(dampers))
+    assumptions.append(damping_text)
+
+    return LinearModel(
+        M=M, C=C, K=K, coordinates=coord_names, coordinate_units=coord_units,
+        ports={p: r @ basis for p, r in port_rows_full.items()},
+        port_units=dict.fromkeys(port_rows_full, "m"),
+        hinge_rotations={h: r @ basis for h, r in rotation_rows_full.items()},
+        hinge_stiffness=stiffness_used, hinge_model=hinge_model, mechanism=mechanism, basis=basis,
+        full_coordinates=full_names, body_offsets=offsets, mass_parts=tuple(mass_parts),
+        spring_parts=tuple(springs),
+        hinge_elements={h: (D @ basis, K_e, length) for h, (D, K_e, length) in elements_full.items()},
+        damping=damping_text, assumptions=tuple(assumptions),
+        details={"constraint_count": len(constraints) * 2, "full_dof": n_full, "C_dampers": C_dampers},
+    )
+
+
+def _mass_parts(mechanism, offsets, refs) -> list[MassPart]:
+    parts = []
+    ports = {p.name: p for p in mechanism.ports}
+
+    def index(body: str) -> np.ndarray:
+        return np.arange(offsets[body], offsets[body] + 3)
+
+    for body in mechanism.moving_bodies:
+        parts.append(MassPart(f"body {body.name}", index(body.name),
+                              rigid_mass_matrix(float(body.mass), float(body.inertia))))
+    for sensor in mechanism.sensors:
+        port = ports[sensor.port]
+        if port.body in offsets:
+            parts.append(MassPart(f"sensor {sensor.name}", index(port.body),
+                                  point_mass_matrix(sensor.mass, port.at, refs[port.body])))
+    for point in mechanism.point_masses:
+        if point.body in offsets:
+            parts.append(MassPart(f"point mass {point.name}", index(point.body),
+                                  point_mass_matrix(point.mass, point.at, refs[point.body], point.inertia)))
+    for actuator in mechanism.actuators:
+        port = ports[actuator.port]
+        if actuator.moving_mass and port.body in offsets:
+            parts.append(MassPart(f"actuator {actuator.name}", index(port.body),
+                                  point_mass_matrix(actuator.moving_mass, port.at, refs[port.body],
+                                                    direction=port.direction)))
+    return parts
+
+
+def _check_mass(M, mechanism) -> None:
+    scale = max(np.abs(np.diag(M)).max(), np.finfo(float).tiny)
+    if np.linalg.eigvalsh(M).min() > 1e-12 * scale:
+        return
+    massless = [b.name for b in mechanism.moving_bodies if b.mass <= 0 or b.inertia <= 0]
+    hint = f" (bodies without mass or inertia: {', '.join(massless)})" if massless else ""
+    raise InputError(f"mechanism '{mechanism.name}': a motion of the mechanism carries no mass{hint}; give every "
+                     "moving body a mass and an inertia")
+
+
+def _symmetric(A: np.ndarray) -> np.ndarray:
+    return 0.5 * (A + A.T)
+
+
+def _damping(damping, M, K, C_dampers, has_dampers: bool) -> tuple[np.ndarray, str]:
+    """C from hinge/actuator dampers plus the description's modal or Rayleigh damping."""
+    parts = ["hinge and actuator dampers"] if has_dampers else []
+    C = C_dampers.copy()
+    if damping.rayleigh is not None:
+        alpha, beta = damping.rayleigh
+        C += alpha * M + beta * K
+        parts.append(f"Rayleigh damping C = {alpha:g} M + {beta:g} K")
+    elif damping.modal is not None:
+        w2, Phi = scipy.linalg.eigh(K, M)
+        omega = np.sqrt(np.clip(w2, 0.0, None))
+        ratios = np.array([damping.modal[min(i, len(damping.modal) - 1)] for i in range(len(omega))])
+        MPhi = M @ Phi
+        C += MPhi @ np.diag(2.0 * ratios * omega) @ MPhi.T
+        parts.append("modal damping ratios " + ", ".join(f"{z:g}" for z in damping.modal)
+                     + " (the last for every higher mode)")
+    if not parts:
+        return C, "undamped (no damping given)"
+    return _symmetric(C), "damping: " + " + ".join(parts)
+
+
+def _build_lumped(mechanism) -> LinearModel:
+    lumped = mechanism.lumped
+    springs, rotations, stiffness, damping_sum = [], {}, {}, 0.0
+    for term in lumped.springs:
+        hinge = mechanism.hinge(term.hinge) if term.hinge in {h.name for h in mechanism.hinges} else None
+        if hinge is None:
+            raise InputError(f"mechanism '{mechanism.name}': lumped spring refers to hinge {term.hinge!r}, "
+                             "which is not described")
+        k = hinge_stiffness(hinge, mechanism)
+        ratio = np.sqrt(term.coefficient)
+        springs.append(SpringPart(f"hinge {hinge.name}", np.array([ratio]), k))
+        rotations[hinge.name] = np.array([ratio])
+        stiffness[hinge.name] = k
+        damping_sum += term.coefficient * hinge.damping
+    M = np.array([[float(lumped.inertia)]])
+    K = np.array([[sum(s.stiffness * s.row[0] ** 2 for s in springs)]])
+    C, damping_text = _damping(mechanism.damping, M, K, np.array([[damping_sum]]), damping_sum > 0)
+    name = lumped.coordinate
+    return LinearModel(
+        M=M, C=C, K=K, coordinates=(name,), coordinate_units=("rad",), ports={name: np.array([1.0])},
+        port_units={name: "rad"}, hinge_rotations=rotations, hinge_stiffness=stiffness, hinge_model="lumped",
+        mechanism=mechanism, basis=np.eye(1), full_coordinates=(name,),
+        mass_parts=(MassPart("inertia (given)", np.array([0]), M.copy()),), spring_parts=tuple(springs),
+        damping=damping_text,
+        assumptions=("lumped model: K_eq = sum c_i K_i about the coordinate, J_eq as given, 1 DOF",
+                     "hinge transmission ratios are sqrt(c_i) (sign not given by the description)",
+                     damping_text),
+    )

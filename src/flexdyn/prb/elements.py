@@ -1,0 +1,113 @@
+"""Hinge elements between two rigid bodies, in the body coordinates ``[u_x, u_y, phi]``.
+
+Two idealisations of a notch hinge:
+
+- :func:`revolute_rows` and :func:`rotation_row`: the pseudo-rigid-body hinge, a revolute joint at the neck
+  centre (two constraint rows) with a torsional spring and damper on the relative rotation.
+- :func:`compliance_element`: a 3-DOF in-plane elastic element, the inverse of the hinge's full compliance
+  matrix, clamped to body A at the ``-l/2`` end and loading body B at the ``+l/2`` end. No constraint.
+
+Conventions. A hinge of length ``l`` centred at ``c`` with axis angle ``alpha`` spans ``c + s e`` for
+``s`` in ``[-l/2, l/2]``, ``e = (cos alpha, sin alpha)``; ``between[0]`` (A) holds the ``-l/2`` end,
+``between[1]`` (B) the ``+l/2`` end. The compliance matrix is the one of :func:`flexdyn.hinges.compliance`:
+rows ``[u_x, u_y, theta_z]``, columns ``[F_x, F_y, M_z]``, at the free end, local x along the axis (from A to B).
+
+Examples
+--------
+A symmetric leaf of length 10 mm: its element stiffness leaves rigid motions of the pair free.
+
+>>> import numpy as np
+>>> l, EI, EA = 0.01, 1.0, 1e3
+>>> C = np.array([[l / EA, 0, 0], [0, l**3 / (3 * EI), l**2 / (2 * EI)], [0, l**2 / (2 * EI), l / EI]])
+>>> D, Ke = compliance_element(C, l, 0.0, np.zeros(2), np.array([-0.02, 0.0]), np.array([0.02, 0.0]))
+>>> K = D.T @ Ke @ D
+>>> rigid = np.array([0, -0.02, 1.0, 0, 0.02, 1.0])   # both bodies turn by 1 rad about the hinge centre
+>>> bool(np.allclose(K @ rigid, 0))
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from .bodies import point_map, rotation
+
+__all__ = ["compliance_element", "hinge_compliance", "hinge_stiffness", "revolute_rows", "rotation_row"]
+
+
+def rotation_row() -> np.ndarray:
+    """Relative rotation ``phi_B - phi_A`` as a row on ``[q_A, q_B]`` (6 entries)."""
+    return np.array([0.0, 0.0, -1.0, 0.0, 0.0, 1.0])
+
+
+def revolute_rows(center: np.ndarray, ref_a: np.ndarray, ref_b: np.ndarray) -> np.ndarray:
+    """2x6 linearised revolute constraint on ``[q_A, q_B]``: the point at ``center`` moves alike on A and B."""
+    return np.hstack([point_map(center, ref_a), -point_map(center, ref_b)])
+
+
+def compliance_element(matrix: np.ndarray, length: float, axis: float, center: np.ndarray,
+                       ref_a: np.ndarray, ref_b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Deformation map and stiffness of a 3-DOF hinge element.
+
+    Parameters
+    ----------
+    matrix : (3, 3) compliance at the free end (local frame), see the module docstring.
+    length : hinge length l, m.
+    axis : direction of the hinge axis, rad.
+    center : neck centre, m.
+    ref_a, ref_b : reference points (centres of mass) of bodies A and B.
+
+    Returns
+    -------
+    D : (3, 6) ndarray
+        Maps ``[q_A, q_B]`` to the free end's deformation ``[u_x, u_y, theta]`` relative to the clamped end, in
+        the local frame: the motion of the free-end point on B minus the motion it would have if fixed to A.
+    K_e : (3, 3) ndarray
+        ``inv(matrix)``, so the element energy is ``(D q) . K_e (D q) / 2``.
+    """
+    R = rotation(axis)
+    free_end = np.asarray(center, dtype=float) + 0.5 * length * R[:, 0]
+    translation = np.hstack([-point_map(free_end, ref_a), point_map(free_end, ref_b)])
+    D = np.vstack([R.T @ translation, rotation_row()])
+    matrix = np.asarray(matrix, dtype=float)
+    K_e = np.linalg.inv(0.5 * (matrix + matrix.T))
+    return D, K_e
+
+
+def hinge_stiffness(hinge, mechanism) -> float:
+    """Rotational stiffness of a hinge for the PRB, N m/rad: ``hinge.stiffness`` when given, else the hinge
+    library's ``stiffness(profile, E, b, model=hinge.model)``."""
+    if hinge.stiffness is not None:
+        return float(hinge.stiffness)
+    if hinge.profile is None:
+        raise InputError(f"hinge '{hinge.name}': neither a stiffness nor a profile is given")
+    from .. import hinges
+
+    return float(hinges.stiffness(hinge.profile, E=mechanism.material.E, b=mechanism.thickness,
+                                  model=hinge.model))
+
+
+def hinge_compliance(hinge, mechanism) -> tuple[np.ndarray, float, str]:
+    """Full in-plane compliance matrix (free end, local frame), length and the model used, for a hinge.
+
+    The hinge's own ``model`` is asked first; when it offers no full matrix the quadrature of the
+    Euler-Bernoulli/Timoshenko integrals is used (it is exact for any contour).
+    """
+    if hinge.profile is None:
+        raise InputError(f"hinge '{hinge.name}': the compliance hinge model needs a profile (only a stiffness "
+                         "is given); use --hinge-model prb")
+    from .. import hinges
+
+    material = mechanism.material
+    models = [hinge.model] if hinge.model == "quadrature" else [hinge.model, "quadrature"]
+    for model in models:
+        try:
+            c = hinges.compliance(hinge.profile, E=material.E, b=mechanism.thickness, nu=material.nu,
+                                  model=model)
+        except InputError:
+            if model == models[-1]:
+                raise
+            continue
+        return np.asarray(c.matrix, dtype=float), float(hinge.profile.length), model
+    raise AssertionError("unreachable")  # pragma: no cover

@@ -1,0 +1,39 @@
+"""Frequency response (receptance) between ports of a linear model.
+
+``H(omega) = a_out . (K - omega^2 M + i omega C)^-1 a_in``, by direct solution at each frequency (the models
+are small; no truncation of modes).
+
+Examples
+--------
+>>> import numpy as np
+>>> from flexdyn.prb import build
+>>> from flexdyn.prb.generators import lever
+>>> model = build(lever(stiffness=10.0))
+>>> H = frf(model, ["input"], ["input"], np.array([0.0]))
+>>> bool(np.isclose(H.H[("input", "input")][0].real, 1 / (10.0 / 0.02**2)))   # static: 1 / (k / arm^2)
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..results import FrequencyResponse
+
+__all__ = ["frf"]
+
+
+def frf(model, inputs, outputs, f) -> FrequencyResponse:
+    """Receptance ``u_out / F_in`` (m/N, or rad/(N m) on a rotational channel) at frequencies ``f`` (Hz)."""
+    f = np.atleast_1d(np.asarray(f, dtype=float))
+    a_in = np.array([model.port(p) for p in inputs]).T
+    a_out = np.array([model.port(p) for p in outputs])
+    H = {(i, o): np.empty(len(f), dtype=complex) for i in inputs for o in outputs}
+    for k, fk in enumerate(f):
+        w = 2 * np.pi * fk
+        Z = model.K - w**2 * model.M + 1j * w * model.C
+        G = a_out @ np.linalg.solve(Z, a_in.astype(complex))
+        for ii, i in enumerate(inputs):
+            for oo, o in enumerate(outputs):
+                H[(i, o)][k] = G[oo, ii]
+    return FrequencyResponse(f=f, H=H, model=model.hinge_model, assumptions=model.assumptions)

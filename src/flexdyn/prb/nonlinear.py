@@ -1,0 +1,352 @@
+"""Large-rotation simulation of the pseudo-rigid-body model (revolute joints and torsional springs).
+
+Each moving body has absolute coordinates ``(X, Y, phi)`` of its centre of mass; the state integrated is their
+change from the drawn configuration and its rate. The joints are exact (nonlinear) revolute constraints; the
+equations of motion are solved at every instant in the null space of the constraint Jacobian (redundant
+constraints, as in a parallelogram, are fine), with Baumgarte stabilisation of the constraint drift:
+
+    Phi_q q'' = gamma - 2 a Phi' - a^2 Phi,    N^T M N w = N^T (Q + h - M q''_p),    q'' = q''_p + N w
+
+Forces at ports act along the port's fixed (world) direction at the moving port point, and a port reads the
+displacement of its point along that direction. Actuators are springs and dampers along their fixed axis; their
+moving mass moves along the axis only. Modal or Rayleigh damping, defined on the linear model, acts as the
+constant body-coordinate damping matrix that reproduces it at the drawn configuration. Integration:
+``scipy.integrate.solve_ivp`` (DOP853). At small amplitude the result converges to the linear model's (see
+``tests/test_prb_nonlinear.py``).
+
+Examples
+--------
+>>> import numpy as np
+>>> from flexdyn.prb import build, Excitation
+>>> from flexdyn.prb.generators import lever
+>>> model = build(lever(stiffness=417.14))
+>>> r = simulate_nonlinear(model, [Excitation("initial-velocity", "output", 1e-3)], np.linspace(0, 0.01, 5))
+>>> r.method.startswith("nonlinear")
+True
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.integrate
+import scipy.linalg
+
+from ..errors import InputError
+from ..results import TimeResponse
+from .bodies import rotation
+from .response import initial_state
+
+__all__ = ["NonlinearPRB", "simulate_nonlinear"]
+
+
+def _rot_prime(phi: float) -> np.ndarray:
+    c, s = np.cos(phi), np.sin(phi)
+    return np.array([[-s, -c], [c, -s]])
+
+
+@dataclass
+class _Point:
+    body: int          # index of the moving body
+    s: np.ndarray      # body-fixed offset from the centre of mass (drawn configuration)
+    mass: float
+    inertia: float
+    direction: np.ndarray | None   # restrict the mass to motion along this world direction
+
+
+class NonlinearPRB:
+    """The nonlinear PRB equations of a mechanism (built from a PRB :class:`~flexdyn.prb.LinearModel`)."""
+
+    def __init__(self, model, baumgarte: float | None = None):
+        if model.hinge_model == "lumped":
+            raise InputError(f"mechanism '{model.mechanism.name}': a lumped description has no geometry, so no "
+                             "large-rotation simulation; describe the bodies and hinges to use it")
+        if model.hinge_model != "prb":
+            raise InputError(f"the nonlinear simulation is of the PRB (revolute) model; the {model.hinge_model} "
+                             "model has no large-rotation form here (use --hinge-model prb)")
+        mech = model.mechanism
+        self.model = model
+        self.names = list(model.body_offsets)
+        self.index = {name: i for i, name in enumerate(self.names)}
+        self.n = 3 * len(self.names)
+        refs = {b.name: np.asarray(b.centroid, dtype=float) for b in mech.bodies}
+        self.refs = refs
+        ports = {p.name: p for p in mech.ports}
+        self.points: list[_Point] = []
+        for b in mech.moving_bodies:
+            self.points.append(_Point(self.index[b.name], np.zeros(2), float(b.mass), float(b.inertia), None))
+        for s in mech.sensors:
+            p = ports[s.port]
+            if p.body in self.index:
+                self.points.append(_Point(self.index[p.body], p.at - refs[p.body], s.mass, 0.0, None))
+        for pm in mech.point_masses:
+            if pm.body in self.index:
+                self.points.append(_Point(self.index[pm.body], pm.at - refs[pm.body], pm.mass, pm.inertia, None))
+        for a in mech.actuators:
+            p = ports[a.port]
+            if a.moving_mass and p.body in self.index:
+                self.points.append(_Point(self.index[p.body], p.at - refs[p.body], a.moving_mass, 0.0,
+                                          np.asarray(p.direction, dtype=float)))
+        self.hinges = []
+        for h in mech.hinges:
+            if h.name not in model.hinge_stiffness:
+                continue
+            ends = []
+            for body in h.between:
+                if body in self.index:
+                    ends.append((self.index[body], np.asarray(h.at) - refs[body]))
+                else:
+                    ends.append((None, np.asarray(h.at, dtype=float)))
+            self.hinges.append((ends, model.hinge_stiffness[h.name], float(h.damping)))
+        self.ports = {}
+        for p in mech.ports:
+            i = self.index.get(p.body)
+            self.ports[p.name] = (i, np.asarray(p.at, dtype=float) - refs[p.body],
+                                  np.asarray(p.direction, dtype=float))
+        self.actuators = [(a.port, float(a.stiffness), float(a.damping)) for a in mech.actuators]
+        # Modal or Rayleigh damping is defined on the linear coordinates; carry it to the body coordinates so
+        # that N^T C_extra N equals it at the drawn configuration (hinge and actuator dampers are explicit).
+        extra = model.C - model.details.get("C_dampers", np.zeros_like(model.C))
+        self.C_extra = None
+        if np.any(extra):
+            M_full = np.zeros((self.n, self.n))
+            for part in model.mass_parts:
+                M_full[np.ix_(part.index, part.index)] += part.matrix
+            left = M_full @ model.basis @ np.linalg.inv(model.M)
+            self.C_extra = left @ extra @ left.T
+        self._vectorise()
+        w2 = scipy.linalg.eigvalsh(model.K, model.M)
+        self.alpha = float(baumgarte if baumgarte is not None else np.sqrt(max(w2.max(), 1.0)))
+
+    def _vectorise(self) -> None:
+        """Arrays over points and hinges, so that one evaluation of the equations has no Python loop."""
+        free = [p for p in self.points if p.direction is None]
+        self.directed = [p for p in self.points if p.direction is not None]
+        self.p_body = np.array([p.body for p in free], dtype=int)
+        self.p_s = np.array([p.s for p in free], dtype=float).reshape(-1, 2)
+        self.p_mass = np.array([p.mass for p in free], dtype=float)
+        self.p_inertia = np.array([p.inertia for p in free], dtype=float)
+        nb = len(self.names)
+        # Hinge sides: body index (nb = ground, a padded zero pose) and the offset (or the fixed point).
+        self.h_body = np.array([[nb if i is None else i for i, _ in ends] for ends, _, _ in self.hinges],
+                               dtype=int).reshape(-1, 2)
+        self.h_s = np.array([[s for _, s in ends] for ends, _, _ in self.hinges], dtype=float).reshape(-1, 2, 2)
+        self.h_k = np.array([k for _, k, _ in self.hinges], dtype=float)
+        self.h_c = np.array([c for _, _, c in self.hinges], dtype=float)
+        self.ref_pad = np.vstack([np.array([self.refs[n] for n in self.names]).reshape(-1, 2), np.zeros((1, 2))])
+        blocks = 3 * np.arange(nb)
+        self.block_rows = (blocks[:, None, None] + np.arange(3)[None, :, None]) + 0 * np.arange(3)[None, None, :]
+        self.block_cols = (blocks[:, None, None] + 0 * np.arange(3)[None, :, None]) + np.arange(3)[None, None, :]
+
+    def _padded(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(nb+1, 2) translations and (nb+1,) rotations, the last row the ground (zero)."""
+        x3 = np.vstack([x.reshape(-1, 3), np.zeros((1, 3))])
+        return x3[:, :2], x3[:, 2]
+
+    # -- kinematics ---------------------------------------------------------------------------------------
+    def _pose(self, dq: np.ndarray, i: int) -> tuple[np.ndarray, float]:
+        return self.refs[self.names[i]] + dq[3 * i:3 * i + 2], dq[3 * i + 2]
+
+    def point(self, dq, i, s):
+        """World position of the body-fixed offset ``s`` of body ``i`` and its 2 x n Jacobian."""
+        r, phi = self._pose(dq, i)
+        J = np.zeros((2, self.n))
+        J[:, 3 * i:3 * i + 2] = np.eye(2)
+        J[:, 3 * i + 2] = _rot_prime(phi) @ s
+        return r + rotation(phi) @ s, J
+
+    def constraints(self, dq, dv):
+        """Phi, Phi_q and gamma = -(Phi_q q')_q q' of all joints."""
+        H = len(self.hinges)
+        if H == 0:
+            return np.zeros(0), np.zeros((0, self.n)), np.zeros(0)
+        u, phi = self._padded(dq)
+        _, w = self._padded(dv)
+        nb = len(self.names)
+        value = np.zeros((H, 2))
+        gamma = np.zeros((H, 2))
+        J = np.zeros((H, 2, self.n + 3))          # 3 spare columns absorb the ground side
+        rows = np.arange(H)
+        for side, sign in ((0, 1.0), (1, -1.0)):
+            i = self.h_body[:, side]
+            s_ = self.h_s[:, side]
+            moving = i < nb
+            c, sn = np.cos(phi[i]), np.sin(phi[i])
+            Rs = np.column_stack([c * s_[:, 0] - sn * s_[:, 1], sn * s_[:, 0] + c * s_[:, 1]])
+            Rs = np.where(moving[:, None], Rs, s_)       # the ground side: the fixed point itself
+            value += sign * (self.ref_pad[i] * moving[:, None] + u[i] + Rs)
+            gamma += sign * (Rs * (w[i] ** 2)[:, None]) * moving[:, None]
+            col = 3 * i
+            J[rows, 0, col] += sign
+            J[rows, 1, col + 1] += sign
+            J[rows, 0, col + 2] += sign * -Rs[:, 1]
+            J[rows, 1, col + 2] += sign * Rs[:, 0]
+        return value.ravel(), J[:, :, :self.n].reshape(2 * H, self.n), gamma.ravel()
+
+    # -- dynamics -----------------------------------------------------------------------------------------
+    def accelerations(self, t, dq, dv, forces):
+        nb = len(self.names)
+        _, phi = self._padded(dq)
+        _, w = self._padded(dv)
+        i = self.p_body
+        c, sn = np.cos(phi[i]), np.sin(phi[i])
+        Rs = np.column_stack([c * self.p_s[:, 0] - sn * self.p_s[:, 1], sn * self.p_s[:, 0] + c * self.p_s[:, 1]])
+        a, b = -Rs[:, 1], Rs[:, 0]                       # R'(phi) s = e_z x R s
+        m = self.p_mass
+        blocks = np.zeros((len(i), 3, 3))
+        blocks[:, 0, 0] = blocks[:, 1, 1] = m
+        blocks[:, 0, 2] = blocks[:, 2, 0] = m * a
+        blocks[:, 1, 2] = blocks[:, 2, 1] = m * b
+        blocks[:, 2, 2] = m * (a**2 + b**2) + self.p_inertia
+        M3 = np.zeros((nb, 3, 3))
+        np.add.at(M3, i, blocks)
+        M = np.zeros((self.n, self.n))
+        M[self.block_rows, self.block_cols] = M3
+        # Centripetal terms m J^T R s w^2; the rotation row vanishes since R's is normal to R s.
+        Q3 = np.zeros((nb + 1, 3))
+        np.add.at(Q3, (i, 0), m * Rs[:, 0] * w[i] ** 2)
+        np.add.at(Q3, (i, 1), m * Rs[:, 1] * w[i] ** 2)
+        if len(self.hinges):
+            ia, ib = self.h_body[:, 0], self.h_body[:, 1]
+            torque = self.h_k * (phi[ib] - phi[ia]) + self.h_c * (w[ib] - w[ia])
+            np.add.at(Q3, (ib, 2), -torque)
+            np.add.at(Q3, (ia, 2), torque)
+        Q = Q3[:nb].ravel()
+        for pt in self.directed:
+            _p, J = self.point(dq, pt.body, pt.s)
+            d = pt.direction
+            Jd = d @ J
+            M += pt.mass * np.outer(Jd, Jd)
+            Q += pt.mass * Jd * (d @ (rotation(phi[pt.body]) @ pt.s * w[pt.body] ** 2))
+        if self.C_extra is not None:
+            Q -= self.C_extra @ dv
+        for name, force in forces(t):
+            Q += self._port_force(dq, name, force)
+        for port, k, c in self.actuators:
+            u, v, Jd = self._port_state(dq, dv, port)
+            Q -= (k * u + c * v) * Jd
+        phi_value, Jc, gamma = self.constraints(dq, dv)
+        rhs = gamma - 2 * self.alpha * (Jc @ dv) - self.alpha**2 * phi_value
+        if Jc.shape[0]:
+            U, S, Vt = np.linalg.svd(Jc)
+            rank = int(np.sum(S > 1e-10 * S[0]))
+            particular = Vt[:rank].T @ ((U[:, :rank].T @ rhs) / S[:rank])
+            N = Vt[rank:].T
+        else:
+            particular, N = np.zeros(self.n), np.eye(self.n)
+        w = np.linalg.solve(N.T @ M @ N, N.T @ (Q - M @ particular))
+        return particular + N @ w
+
+    def _port_state(self, dq, dv, name):
+        i, s, d = self.ports[name]
+        if i is None:
+            return 0.0, 0.0, np.zeros(self.n)
+        p, J = self.point(dq, i, s)
+        p0 = self.refs[self.names[i]] + s
+        Jd = d @ J
+        return float(d @ (p - p0)), float(Jd @ dv), Jd
+
+    def _port_force(self, dq, name, force):
+        i, s, d = self.ports[name]
+        if i is None:
+            return np.zeros(self.n)
+        _, J = self.point(dq, i, s)
+        return (d @ J) * force
+
+    def port_readings(self, dq, dv, ddq, name):
+        """Displacement, velocity, acceleration of a port along its direction."""
+        i, s, d = self.ports[name]
+        if i is None:
+            return 0.0, 0.0, 0.0
+        u, v, Jd = self._port_state(dq, dv, name)
+        phi, w = dq[3 * i + 2], dv[3 * i + 2]
+        a = float(Jd @ ddq - d @ (rotation(phi) @ s) * w**2)
+        return u, v, a
+
+    def consistent_state(self, dq, dv, iterations: int = 50):
+        """Project positions onto the joints (Gauss-Newton, least change) and velocities onto their null space."""
+        dq = dq.copy()
+        for _ in range(iterations):
+            value, J, _ = self.constraints(dq, dv)
+            if value.size == 0 or np.abs(value).max() < 1e-15:
+                break
+            dq -= np.linalg.lstsq(J, value, rcond=1e-10)[0]
+        _, J, _ = self.constraints(dq, dv)
+        if J.shape[0]:
+            dv = dv - np.linalg.pinv(J, rcond=1e-10) @ (J @ dv)
+        return dq, dv
+
+
+def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None, rtol: float = 1e-10,
+                       atol: float = 1e-14) -> TimeResponse:
+    """Large-rotation response of a PRB model to ``excitations`` (same kinds as :func:`~flexdyn.prb.response`).
+
+    Initial displacements use the linear static shape, projected onto the joint constraints (so the port starts
+    at the requested value to first order in the amplitude). Returns port displacement, velocity and
+    acceleration along the port directions, and the largest constraint violation in the ``method`` string.
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or len(t) < 1 or t[0] < 0 or np.any(np.diff(t) <= 0):
+        raise InputError("simulate_nonlinear: output times must increase strictly from >= 0")
+    system = NonlinearPRB(model)
+    excitations = list(excitations)
+    channels = list(model.ports) if channels is None else channels
+    for c in channels:
+        model.port(c)
+    x0 = initial_state(model, excitations)
+    n_red = model.dof
+    dq0, dv0 = system.consistent_state(model.basis @ x0[:n_red], model.basis @ x0[n_red:])
+    drives = [e for e in excitations if not e.is_initial]
+
+    def forces(time):
+        return [(e.port, float(e.force(np.array([time]))[0])) for e in drives]
+
+    n = system.n
+
+    def rhs(time, y):
+        return np.concatenate([y[n:], system.accelerations(time, y[:n], y[n:], forces)])
+
+    breaks = {e.start for e in drives} | {e.start + e.duration for e in drives if e.kind == "pulse"}
+    for e in drives:
+        # The kinks of a sampled force: the integrator restarts there instead of shrinking its step at each.
+        if e.kind == "signal" and len(e.samples[0]) <= 2000:
+            breaks |= {float(x) for x in e.samples[0]}
+    breaks = sorted(breaks)
+    edges = [0.0, *(b for b in breaks if 0.0 < b < t[-1]), t[-1]]
+    y = np.concatenate([dq0, dv0])
+    states = np.zeros((2 * n, len(t)))
+    states[:, t == 0.0] = y[:, None]
+    highest = np.sqrt(max(scipy.linalg.eigvalsh(model.K, model.M).max(), 1.0)) / (2 * np.pi)
+    for lo, hi in itertools.pairwise(edges):
+        if hi <= lo:
+            continue
+        inside = (t > lo) & (t <= hi)
+        t_eval = t[inside]
+        if not (t_eval.size and t_eval[-1] == hi):
+            t_eval = np.append(t_eval, hi)
+        sol = scipy.integrate.solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=rtol, atol=atol,
+                                        t_eval=t_eval, max_step=0.1 / highest)
+        if not sol.success:
+            raise InputError(f"nonlinear simulation failed at t = {sol.t[-1]:g} s: {sol.message}")
+        states[:, inside] = sol.y[:, :int(inside.sum())]
+        y = sol.y[:, -1]
+    out = {c: np.zeros((3, len(t))) for c in channels}
+    violation = 0.0
+    for k, time in enumerate(t):
+        dq, dv = states[:n, k], states[n:, k]
+        ddq = system.accelerations(time, dq, dv, forces)
+        value, _, _ = system.constraints(dq, dv)
+        if value.size:
+            violation = max(violation, float(np.abs(value).max()))
+        for c in channels:
+            out[c][:, k] = system.port_readings(dq, dv, ddq, c)
+    return TimeResponse(
+        t=t, displacement={c: out[c][0] for c in channels}, velocity={c: out[c][1] for c in channels},
+        acceleration={c: out[c][2] for c in channels}, units={c: "m" for c in channels}, model="prb-nonlinear",
+        method=f"nonlinear PRB, solve_ivp DOP853 rtol={rtol:g}, Baumgarte {system.alpha:.4g} 1/s, "
+               f"max constraint violation {violation:.2e} m",
+        assumptions=(*model.assumptions[1:], "large rotations: exact revolute joints, torsional springs on the "
+                     "relative rotation", *(f"excitation: {e.describe()}" for e in excitations)),
+    )
