@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import sys
 from dataclasses import asdict, is_dataclass
 from typing import Any
 
@@ -12,7 +14,8 @@ from rich.console import Console
 
 __all__ = ["console", "print_json", "to_jsonable"]
 
-console = Console(highlight=False)
+# Piped or captured output has no terminal width; 120 columns keeps the wide tables (errata, comparisons) readable.
+console = Console(highlight=False, width=None if sys.stdout.isatty() or "COLUMNS" in os.environ else 120)
 
 
 def to_jsonable(value: Any) -> Any:
