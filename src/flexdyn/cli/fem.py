@@ -1,0 +1,161 @@
+"""``flexdyn fem``: finite-element modal analysis of a mechanism description, optionally checked by CalculiX."""
+
+from __future__ import annotations
+
+import tempfile
+from enum import StrEnum
+from pathlib import Path
+
+import typer
+
+from ..errors import InputError
+from ._common import console, print_json
+
+__all__ = ["register", "resolve_mechanism"]
+
+
+class Idealization(StrEnum):
+    plane_stress = "plane-stress"
+    plane_strain = "plane-strain"
+    three_d = "3d"
+
+
+def resolve_mechanism(name_or_path: str):
+    """A Mechanism from a file path or a shipped example name (``flexdyn.mechanism.resolve`` + ``load``)."""
+    from ..mechanism import load, resolve
+
+    return load(resolve(name_or_path))
+
+
+def _progress_reporter(progress, tasks: dict):
+    labels = {"geometry": "geometry (gmsh OCC)", "mesh": "meshing (gmsh)", "assembly": "assembly (scikit-fem)",
+              "eigen-solve": "eigen-solve (shift-invert)"}
+
+    def report(stage: str, fraction: float | None) -> None:
+        if stage not in tasks:
+            for other in tasks.values():
+                progress.update(other, completed=1.0, total=1.0)
+            tasks[stage] = progress.add_task(labels.get(stage, stage), total=None)
+        if fraction is not None:
+            progress.update(tasks[stage], completed=fraction, total=1.0)
+
+    return report
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def fem(
+        file: str = typer.Argument(..., help="Mechanism description (.toml) or a shipped example name."),
+        idealization: Idealization = typer.Option(Idealization.plane_stress, "--idealization",
+                                                  help="plane-stress, plane-strain or 3d (extruded plate)."),
+        modes: int = typer.Option(6, "--modes", min=1, help="Number of modes."),
+        elements_across_neck: float = typer.Option(4.0, "--elements-across-neck", min=1.0,
+                                                   help="Elements across the thinnest section of each neck."),
+        calculix: bool = typer.Option(False, "--calculix", help="Cross-check the frequencies with CalculiX."),
+        json_output: bool = typer.Option(False, "--json", help="Print machine-readable results (SI units)."),
+        out: Path | None = typer.Option(None, "--out", help="Folder for figures, VTU and the CalculiX deck."),
+    ) -> None:
+        """Finite-element modes of a mechanism (gmsh + scikit-fem), optionally cross-checked by CalculiX."""
+        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+        from .. import fem as fe
+        from ..fem import calculix as cx
+
+        mech = resolve_mechanism(file)
+        ideal = idealization.value
+        if calculix and cx.ccx_path() is None:
+            raise InputError("--calculix: CalculiX (ccx) is not installed (Debian: apt-get install calculix-ccx)")
+        tasks: dict = {}
+        with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
+                      console=console, transient=True, disable=json_output) as progress:
+            report = _progress_reporter(progress, tasks)
+            m = fe.mesh(mech, elements_across_neck=elements_across_neck, progress=report,
+                        dim=3 if ideal == "3d" else 2)
+            model = fe.build(mech, m, idealization=ideal, progress=report)
+            if modes >= model.ndof - 1:
+                raise InputError(f"--modes {modes}: the model has only {model.ndof} DOFs")
+            result = fe.modal(model, n=modes, progress=report)
+            check = None
+            if calculix:
+                report("calculix", None)
+                with tempfile.TemporaryDirectory(prefix="flexdyn-ccx-") as work:
+                    check = cx.cross_check_modal(model, result.frequencies, work)
+                    deck_text = Path(check["deck"]).read_text()
+        data = {
+            "mechanism": mech.name,
+            "idealization": ideal,
+            "ndof": model.ndof,
+            "mesh": {"nodes": int(model.mesh.nodes.shape[0]), "elements": len(model.mesh.cells),
+                     "cell_type": model.mesh.cell_type, "elements_across_neck": elements_across_neck},
+            "modes": [{"mode": i + 1, "frequency": float(f), "damping_ratio": float(z),
+                       "effective_mass": {p: float(v[i]) for p, v in result.effective_mass.items()}}
+                      for i, (f, z) in enumerate(zip(result.frequencies, result.damping_ratios, strict=True))],
+            "assumptions": list(result.assumptions),
+        }
+        if check is not None:
+            data["calculix"] = {k: v for k, v in check.items() if k != "deck"}
+        if out is not None:
+            _write_outputs(out, mech, model, result, data, deck_text if check is not None else None)
+        if json_output:
+            print_json(data)
+            return
+        _print_table(data)
+
+
+def _write_outputs(out: Path, mech, model, result, data, deck_text) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .. import fem as fe
+    from ..outputs import output_folder
+    from ._common import to_jsonable
+
+    with output_folder(out) as staging:
+        fe.write_vtu(staging / "modes.vtu", model.mesh, model, result)
+        if model.mesh.dim == 2:
+            ax = fe.plot_mesh(model.mesh)
+            for ext in ("png", "svg"):
+                ax.figure.savefig(staging / f"mesh.{ext}", dpi=200)
+            plt.close(ax.figure)
+            for k in range(min(len(result.frequencies), 6)):
+                ax = fe.plot_mode(model, result, k)
+                for ext in ("png", "svg"):
+                    ax.figure.savefig(staging / f"mode_{k + 1}.{ext}", dpi=150)
+                plt.close(ax.figure)
+        if deck_text is not None:
+            (staging / "calculix_modal.inp").write_text(deck_text)
+        import json
+
+        (staging / "fem.json").write_text(json.dumps(to_jsonable(data), indent=2))
+
+
+def _print_table(data) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"{data['mechanism']}: FE modes ({data['idealization']}, {data['ndof']} DOFs)")
+    table.add_column("mode", justify="right")
+    table.add_column("frequency (Hz)", justify="right")
+    ports = list(data["modes"][0]["effective_mass"]) if data["modes"] else []
+    for p in ports:
+        table.add_column(f"eff. mass at {p} (g)", justify="right")
+    cx = data.get("calculix")
+    if cx:
+        table.add_column("CalculiX (Hz)", justify="right")
+        table.add_column("rel. diff.", justify="right")
+    for i, mode in enumerate(data["modes"]):
+        row = [str(mode["mode"]), f"{mode['frequency']:.6g}"]
+        row += [f"{mode['effective_mass'][p] * 1e3:.4g}" for p in ports]
+        if cx:
+            if i < len(cx["frequencies"]):
+                row += [f"{cx['frequencies'][i]:.6g}", f"{cx['relative_differences'][i]:+.2e}"]
+            else:
+                row += ["", ""]
+        table.add_row(*row)
+    console.print(table)
+    for line in data["assumptions"]:
+        console.print(f"  - {line}")
+    if cx:
+        console.print(f"  CalculiX {cx['version']} ({cx['element']}): largest relative difference "
+                      f"{cx['max_relative_difference']:.2e}, ccx wall time {cx['wall_time']:.2f} s")

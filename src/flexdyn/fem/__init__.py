@@ -1,0 +1,54 @@
+"""Finite elements from the mechanism description, cross-checked against CalculiX.
+
+The same :class:`~flexdyn.mechanism.Mechanism` that feeds the PRB model is meshed with gmsh (OpenCASCADE,
+curved quadratic triangles, size following the neck thickness), assembled with scikit-fem in plane stress,
+plane strain or as a 3D extrusion of the plate, and solved for modes, static stiffness and damped response. The
+results are the shared :mod:`flexdyn.results` types, so PRB, FE and measurement compare directly.
+
+Examples
+--------
+>>> from flexdyn import fem
+>>> from flexdyn.fem._demo import single_hinge_lever
+>>> mech = single_hinge_lever()
+>>> m = fem.mesh(mech, elements_across_neck=2, body_size=5e-3)
+>>> modes = fem.modal(fem.build(mech, m, idealization="plane-stress"), n=3)
+>>> modes.details["idealization"]
+'plane-stress'
+"""
+
+from . import calculix
+from .assembly import IDEALIZATIONS, FEModel, build, elastic_constants
+from .mesh import FEMesh, mesh
+from .modal import modal
+from .plots import plot_deformed, plot_mesh, plot_mode
+from .static import HingeStiffness, calibrate, calibrated, hinge_stiffness, section_rotation, solve, static
+from .transient import damping_ratios, frf, rayleigh_fit, rayleigh_ratios, response
+from .vtu import to_meshio, write_vtu
+
+__all__ = [
+    "IDEALIZATIONS",
+    "FEMesh",
+    "FEModel",
+    "HingeStiffness",
+    "build",
+    "calculix",
+    "calibrate",
+    "calibrated",
+    "damping_ratios",
+    "elastic_constants",
+    "frf",
+    "hinge_stiffness",
+    "mesh",
+    "modal",
+    "plot_deformed",
+    "plot_mesh",
+    "plot_mode",
+    "rayleigh_fit",
+    "rayleigh_ratios",
+    "response",
+    "section_rotation",
+    "solve",
+    "static",
+    "to_meshio",
+    "write_vtu",
+]

@@ -1,0 +1,389 @@
+"""Order-2 curved meshes of a mechanism (gmsh, OpenCASCADE kernel, headless): triangles, or tetrahedra of the
+extruded plate.
+
+The element size follows the local ligament thickness: inside a neck it is ``h(x) / elements_across_neck``, and
+it grows with the distance from the neck (``grading``) up to ``body_size`` in the bodies. Midside nodes lie on
+the notch arcs (isoparametric P2), which matters: straight-sided P2 adds material on the chords.
+
+Examples
+--------
+>>> from flexdyn.fem.mesh import mesh
+>>> from flexdyn.fem._demo import single_hinge_lever
+>>> m = mesh(single_hinge_lever(), elements_across_neck=2, body_size=5e-3)
+>>> m.cell_type, m.cells.shape[1]
+('triangle6', 6)
+>>> sorted(m.points)
+['accelerometer', 'tip']
+"""
+
+from __future__ import annotations
+
+import contextlib
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..mechanism.model import Mechanism
+from . import geometry as geo
+
+__all__ = ["FEMesh", "mesh"]
+
+_GMSH_LOCK = threading.Lock()  # gmsh is one global session per process
+
+
+@dataclass(frozen=True, eq=False)
+class FEMesh:
+    """A mesh of a mechanism with the node sets the models need.
+
+    Attributes
+    ----------
+    nodes : ndarray, shape (n, d)
+        Node coordinates, m (d = 2, or 3 for a 3D extrusion).
+    cells : ndarray, shape (e, k)
+        Element connectivity, 0-based, in gmsh/CalculiX node order ("triangle6": 3 corners then the midside
+        nodes of edges 0-1, 1-2, 2-0; "tetra10": 4 corners then 6 midside nodes).
+    cell_type : str
+    region : ndarray, shape (e,)
+        Index into ``region_names`` for every element ("hinge:H1", "body:lever", ...).
+    region_names : tuple of str
+    clamped : ndarray
+        Nodes of the fixed bodies (all their DOFs are held).
+    points : dict of str to int
+        Node of every port, sensor and point mass, by name (the node sits exactly at the point).
+    hinge_sections : dict of str to tuple of two ndarrays
+        For every hinge, the nodes on the cut at each end of its zone (-l/2 - strip and +l/2 + strip).
+    elements_across_neck : float
+    body_size : float
+        Largest element size in the bodies, m.
+    mechanism : Mechanism
+    assumptions : tuple of str
+    """
+
+    nodes: np.ndarray
+    cells: np.ndarray
+    cell_type: str
+    region: np.ndarray
+    region_names: tuple[str, ...]
+    clamped: np.ndarray
+    points: dict[str, int]
+    hinge_sections: dict[str, tuple[np.ndarray, np.ndarray]]
+    elements_across_neck: float
+    body_size: float
+    mechanism: Mechanism | None = None
+    assumptions: tuple[str, ...] = ()
+    details: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def dim(self) -> int:
+        return self.nodes.shape[1]
+
+    @property
+    def ndof(self) -> int:
+        """Unknowns before the clamp is applied (dim per node)."""
+        return self.nodes.shape[0] * self.dim
+
+    @property
+    def free_ndof(self) -> int:
+        return (self.nodes.shape[0] - len(self.clamped)) * self.dim
+
+    def plot(self, ax=None):
+        """Draw the mesh (element edges through the midside nodes, regions coloured); returns the Axes."""
+        from .plots import plot_mesh
+
+        return plot_mesh(self, ax=ax)
+
+
+def _default_body_size(mech: Mechanism) -> float:
+    """A third of the smallest side of the moving bodies' bounding boxes (2-3 P2 elements across a link)."""
+    sides = [float(np.ptp(b.outline, axis=0).min()) for b in mech.bodies if not b.fixed]
+    sides = sides or [float(np.ptp(b.outline, axis=0).min()) for b in mech.bodies]
+    return min(sides) / 3
+
+
+def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | None = None,
+         grading: float = 0.25, progress: Callable[[str, float | None], None] | None = None,
+         algorithm: int = 6, dim: int = 2) -> FEMesh:
+    """Mesh the 2D part of a mechanism with curved quadratic triangles.
+
+    Parameters
+    ----------
+    mech : Mechanism
+        Every body must have an outline; every hinge a profile and a placement.
+    elements_across_neck : float
+        Elements across the thinnest section of every neck (the size inside a neck is h(x) / this).
+    body_size : float, optional
+        Largest element size, m (default: a third of the smallest side of the moving bodies' bounding boxes).
+    grading : float
+        Growth of the element size with the distance from a neck (size per distance).
+    progress : callable, optional
+        Called as ``progress(stage, fraction)``; ``fraction`` is None while a stage runs.
+    algorithm : int
+        gmsh 2D algorithm (6 Frontal-Delaunay, 5 Delaunay).
+    dim : {2, 3}
+        3 extrudes the part to the plate thickness (z from 0 to b) and meshes it with quadratic tetrahedra
+        (same size field, isotropic); ports, sensors and point masses sit on the mid-plane z = b/2.
+
+    Returns
+    -------
+    FEMesh
+    """
+    if not elements_across_neck >= 1:
+        raise InputError(f"elements across the neck = {elements_across_neck}, must be >= 1")
+    geo.check_meshable(mech)
+    zones = [geo.hinge_zone(h) for h in mech.hinges]
+    body_size = float(body_size) if body_size is not None else _default_body_size(mech)
+    if not body_size > 0:
+        raise InputError(f"body element size = {body_size} m, must be > 0")
+    report = progress or (lambda stage, fraction: None)
+    import gmsh
+
+    with _GMSH_LOCK:
+        gmsh.initialize(interruptible=False)
+        try:
+            gmsh.option.setNumber("General.Terminal", 0)
+            gmsh.model.add("flexdyn")
+            report("geometry", None)
+            built = _build(gmsh, mech, zones, with_points=dim == 2)
+            if dim == 3:
+                from .solid import extrude_geometry
+
+                built = extrude_geometry(gmsh, mech, built)
+            report("mesh", None)
+            _size_field(gmsh, zones, elements_across_neck, body_size, grading)
+            gmsh.option.setNumber("Mesh.Algorithm", algorithm)
+            gmsh.option.setNumber("Mesh.ElementOrder", 2)
+            gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)
+            with contextlib.redirect_stdout(None):
+                gmsh.model.mesh.generate(dim)
+            result = _extract(gmsh, mech, zones, built, dim)
+            report("mesh", 1.0)
+        finally:
+            gmsh.finalize()
+    kind = "curved quadratic triangles" if dim == 2 else "curved quadratic tetrahedra (plate extruded)"
+    assumptions = (
+        f"mesh: {len(result['cells'])} {kind} (gmsh OpenCASCADE, midside nodes on the notch "
+        f"contours), {elements_across_neck:g} elements across every neck, body element size "
+        f"{body_size * 1e3:.3g} mm",
+    )
+    if any(pm.inertia > 0 for pm in mech.point_masses):
+        assumptions += ("point masses are lumped at their points; their own rotational inertia is neglected",)
+    return FEMesh(result["nodes"], result["cells"], "triangle6" if dim == 2 else "tetra10", result["region"],
+                  result["region_names"],
+                  result["clamped"], result["points"], result["sections"], float(elements_across_neck),
+                  body_size, mech, assumptions, {"grading": grading})
+
+
+def _mass_points(mech: Mechanism) -> dict[str, np.ndarray]:
+    points = {p.name: np.asarray(p.at, dtype=float) for p in mech.ports}
+    for s in mech.sensors:
+        try:
+            points[s.name] = np.asarray(mech.port(s.port).at, dtype=float)
+        except KeyError:
+            raise InputError(f"sensor '{s.name}': port '{s.port}' does not exist") from None
+    for pm in mech.point_masses:
+        points[pm.name] = np.asarray(pm.at, dtype=float)
+    return points
+
+
+def _build(gmsh, mech: Mechanism, zones, with_points: bool = True) -> dict:
+    occ = gmsh.model.occ
+    body_tags = [geo.add_body(gmsh, b) for b in mech.bodies]
+    zone_tags = [geo.add_hinge_zone(gmsh, z, h.profile) for z, h in zip(zones, mech.hinges, strict=True)]
+    points = _mass_points(mech)
+    point_tags = {name: occ.addPoint(float(p[0]), float(p[1]), 0.0) for name, p in points.items()} \
+        if with_points else {}
+    occ.synchronize()
+    areas_body = [occ.getMass(2, t) for t in body_tags]
+    areas_zone = [occ.getMass(2, t) for t in zone_tags]
+    inputs = [(2, t) for t in body_tags] + [(2, t) for t in zone_tags] + [(0, t) for t in point_tags.values()]
+    try:
+        _, children = occ.fragment(inputs, [])
+    except Exception as error:  # gmsh raises a bare Exception with its log text
+        raise InputError(f"{mech.source or mech.name}: the geometry could not be built ({error})") from None
+    occ.synchronize()
+    nb, nz = len(body_tags), len(zone_tags)
+    owners: dict[int, list[int]] = {}
+    for i, kids in enumerate(children[: nb + nz]):
+        for d, t in kids:
+            if d == 2:
+                owners.setdefault(t, []).append(i)
+    _check_overlaps(gmsh, mech, zones, owners, nb, areas_body, areas_zone)
+    surfaces = gmsh.model.getEntities(2)
+    covered = {t for _, t in surfaces}
+    region_of = {}
+    for t in covered:
+        own = owners.get(t, [])
+        zone_owner = [i - nb for i in own if i >= nb]
+        if zone_owner:
+            region_of[t] = ("hinge", zone_owner[0])
+        elif own:
+            region_of[t] = ("body", own[0])
+    point_entities = {}
+    for (name, _), kids in zip(point_tags.items(), children[nb + nz:], strict=True):
+        pts = [t for d, t in kids if d == 0]
+        if not pts:
+            raise InputError(f"'{name}': its point could not be placed in the part")
+        point_entities[name] = pts[0]
+    # the point must lie on the part: not embedded (isolated) points have no adjacent curve or surface
+    for name, t in point_entities.items():
+        up, _ = gmsh.model.getAdjacencies(0, t)
+        if len(up) == 0:
+            inside = any(gmsh.model.isInside(2, s, [*points[name], 0.0]) for s in covered)
+            if not inside:
+                xy = points[name] * 1e3
+                raise InputError(f"'{name}': point ({xy[0]:.4g}, {xy[1]:.4g}) mm lies outside the part")
+            for s in covered:
+                if gmsh.model.isInside(2, s, [*points[name], 0.0]):
+                    gmsh.model.mesh.embed(0, [t], 2, s)
+                    break
+    return {"region_of": region_of, "point_entities": point_entities, "points": points}
+
+
+def _check_overlaps(gmsh, mech, zones, owners, nb, areas_body, areas_zone) -> None:
+    occ = gmsh.model.occ
+    shared: dict[tuple[int, ...], float] = {}
+    for t, own in owners.items():
+        if len(own) > 1:
+            key = tuple(sorted(own))
+            shared[key] = shared.get(key, 0.0) + occ.getMass(2, t)
+    scale = max(areas_body)
+    for key, area in shared.items():
+        bodies = [mech.bodies[i].name for i in key if i < nb]
+        hinges = [mech.hinges[i - nb].name for i in key if i >= nb]
+        if area < 1e-9 * scale:
+            continue
+        if len(bodies) > 1:
+            raise InputError(f"bodies {' and '.join(repr(b) for b in bodies)} overlap "
+                             f"({area * 1e6:.3g} mm^2)")
+        if len(hinges) > 1:
+            raise InputError(f"hinges {' and '.join(repr(h) for h in hinges)} overlap ({area * 1e6:.3g} mm^2)")
+    for j, (zone, hinge) in enumerate(zip(zones, mech.hinges, strict=True)):
+        strip_area = [zone.strip * float(zone.thickness(-zone.length / 2)),
+                      zone.strip * float(zone.thickness(zone.length / 2))]
+        for i, body in enumerate(mech.bodies):
+            area = shared.get((i, nb + j), 0.0)
+            if body.name in hinge.between:
+                end = hinge.between.index(body.name)
+                if hinge.between[0] == hinge.between[1]:
+                    raise InputError(f"hinge '{hinge.name}': joins body '{body.name}' to itself")
+                if abs(area - strip_area[end]) > 0.02 * strip_area[end]:
+                    xy = zone.end_points()[end] * 1e3
+                    raise InputError(
+                        f"hinge '{hinge.name}': its end face at ({xy[0]:.4g}, {xy[1]:.4g}) mm does not abut "
+                        f"body '{body.name}' (between[{end}]); the body must cover the whole end face")
+            elif area > 1e-6 * areas_zone[j]:
+                raise InputError(f"hinge '{hinge.name}' overlaps body '{body.name}' ({area * 1e6:.3g} mm^2)")
+
+
+def _size_field(gmsh, zones, n_across, body_size, grading) -> None:
+    for name in ("Mesh.MeshSizeExtendFromBoundary", "Mesh.MeshSizeFromPoints", "Mesh.MeshSizeFromCurvature"):
+        gmsh.option.setNumber(name, 0)
+    gmsh.option.setNumber("Mesh.MeshSizeMax", body_size)
+    import bisect
+    import math
+
+    # plain Python floats and lists: gmsh calls this for every candidate point, numpy scalars would dominate
+    tables = [(float(z.at[0]), float(z.at[1]), math.cos(z.axis), math.sin(z.axis), z.length / 2, z.height / 2,
+               z.x.tolist(), (z.h / n_across).tolist(), float(z.h.min()) / n_across) for z in zones]
+    # a hinge matters only within its reach, where its size is still below body_size: bucket the hinges on a
+    # coarse grid so a call looks at one or two of them, not all
+    reach = [(body_size - t[-1]) / grading + math.hypot(t[4], t[5]) for t in tables]
+    cell = max(body_size * 4, 1e-9)
+    buckets: dict[tuple[int, int], list] = {}
+    for table, r in zip(tables, reach, strict=True):
+        for i in range(math.floor((table[0] - r) / cell), math.floor((table[0] + r) / cell) + 1):
+            for j in range(math.floor((table[1] - r) / cell), math.floor((table[1] + r) / cell) + 1):
+                buckets.setdefault((i, j), []).append(table)
+    empty: list = []
+
+    def size(dim, tag, x, y, z, lc):
+        best = body_size
+        for ax, ay, c, s, half, hh, xs, hs, h_min in buckets.get((math.floor(x / cell), math.floor(y / cell)),
+                                                                   empty):
+            dx, dy = x - ax, y - ay
+            xl, yl = c * dx + s * dy, -s * dx + c * dy
+            d = max(abs(xl) - half, 0.0) + max(abs(yl) - hh, 0.0)
+            if h_min + grading * d >= best:
+                continue
+            xc = min(max(xl, -half), half)
+            i = min(max(bisect.bisect_right(xs, xc), 1), len(xs) - 1)
+            w = (xc - xs[i - 1]) / (xs[i] - xs[i - 1])
+            best = min(best, hs[i - 1] + w * (hs[i] - hs[i - 1]) + grading * d)
+        return best
+
+    gmsh.model.mesh.setSizeCallback(size)
+
+
+_GMSH_TYPE = {2: (9, 6), 3: (11, 10)}  # tri6, tet10
+_GMSH_TO_CCX = {2: np.arange(6), 3: np.array([0, 1, 2, 3, 4, 5, 6, 7, 9, 8])}  # gmsh tet10 swaps 8 and 9
+
+
+def _extract(gmsh, mech, zones, built, dim: int = 2) -> dict:
+    """Nodes renumbered 0..n-1 over the used nodes, quadratic cells per region, node sets."""
+    region_names: list[str] = []
+    cells, region = [], []
+    clamped_tags = []
+    etype, nper = _GMSH_TYPE[dim]
+    for s, (kind, idx) in sorted(built["region_of"].items()):
+        types, _, conn = gmsh.model.mesh.getElements(dim, s)
+        tri = [c for ty, c in zip(types, conn, strict=True) if ty == etype]
+        if not tri:
+            continue
+        c = np.asarray(tri[0], dtype=np.int64).reshape(-1, nper)[:, _GMSH_TO_CCX[dim]]
+        name = f"hinge:{mech.hinges[idx].name}" if kind == "hinge" else f"body:{mech.bodies[idx].name}"
+        if name not in region_names:
+            region_names.append(name)
+        cells.append(c)
+        region.append(np.full(len(c), region_names.index(name)))
+        if kind == "body" and mech.bodies[idx].fixed:
+            clamped_tags.append(c.ravel())
+    conn = np.vstack(cells)
+    used, inverse = np.unique(conn, return_inverse=True)
+    cells = inverse.reshape(conn.shape)
+    tags, coords, _ = gmsh.model.mesh.getNodes()
+    order = np.argsort(tags)
+    xyz = coords.reshape(-1, 3)[order][np.searchsorted(tags[order], used)]
+    nodes = xyz[:, :dim].copy()
+    local = {int(t): i for i, t in enumerate(used)}
+    clamped = np.unique([local[int(t)] for t in np.concatenate(clamped_tags)]) if clamped_tags else np.array([], int)
+    points = {}
+    for name, ent in built["point_entities"].items():
+        ptags, _, _ = gmsh.model.mesh.getNodes(0, ent)
+        if len(ptags) == 0 or int(ptags[0]) not in local:
+            raise InputError(f"'{name}': its point is not on the meshed part")
+        points[name] = local[int(ptags[0])]
+    sections = {}
+    tol = 1e-6 * max(z.height for z in zones) if zones else 0.0
+    for z in zones:
+        ends = []
+        loc = geo.local_coordinates(z, nodes[:, :2])
+        for sign in (-1, 1):
+            xcut = sign * (z.length / 2 + z.strip)
+            hh = float(z.thickness(sign * z.length / 2)) / 2
+            ends.append(np.flatnonzero((np.abs(loc[:, 0] - xcut) < tol) & (np.abs(loc[:, 1]) <= hh + tol)))
+        sections[z.name] = (ends[0], ends[1])
+    region = np.concatenate(region)
+    _check_connected(mech, cells, region, region_names, clamped, nodes.shape[0])
+    return {"nodes": nodes, "cells": cells, "region": region, "region_names": tuple(region_names),
+            "clamped": clamped, "points": points, "sections": sections}
+
+
+def _check_connected(mech, cells, region, region_names, clamped, n_nodes) -> None:
+    """Every element must be tied to the clamp through the mesh, or the stiffness is singular."""
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    e = np.repeat(np.arange(len(cells)), cells.shape[1])
+    incidence = sp.coo_matrix((np.ones(e.size), (e, cells.ravel())), shape=(len(cells), n_nodes)).tocsr()
+    graph = incidence.T @ incidence
+    _, label = connected_components(graph, directed=False)
+    grounded = set(label[clamped].tolist())
+    loose = ~np.isin(label[cells[:, 0]], list(grounded))
+    if np.any(loose):
+        names = sorted({region_names[r] for r in region[loose]})
+        raise InputError(f"{', '.join(n.split(':', 1)[1] for n in names)}: not connected to a fixed body "
+                         "through the hinges (the part falls apart)")

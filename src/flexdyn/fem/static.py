@@ -1,0 +1,290 @@
+"""Static FE analyses: port stiffness and amplification, hinge rotations, the rotational stiffness of one hinge.
+
+The rotation of a section is the best-fit rigid rotation of its nodes' displacements (least squares), so it
+does not depend on the section's orientation. A single hinge is modelled as its zone (neck plus a short strip of
+end-face height at each end) between two rectangular blocks; the left block is clamped, a pure moment goes in as
+a linear traction on the far face of the right block, and the rotation is read on the cut at the end of the
+right strip. The strips' own beam compliance (12 e / (E' b H^3) each) is taken off, so the result is the
+stiffness of the neck [-l/2, l/2], the quantity the hinge library models.
+
+Examples
+--------
+>>> from flexdyn.fem.static import hinge_stiffness
+>>> from flexdyn.fem._demo import circular_profile
+>>> from flexdyn.materials import Material
+>>> steel = Material("steel", 205e9, 0.29, 7850.0)
+>>> r = hinge_stiffness(circular_profile(4.7e-3, 0.6e-3), steel, 10e-3, elements_across_neck=2)
+>>> 17.0 < r.stiffness < 18.9       # N m/rad; Euler-Bernoulli (Lobontiu) gives 18.96
+True
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..materials import Material
+from ..mechanism.model import Body, Hinge, Mechanism
+from ..results import StaticResult
+from .assembly import FEModel, build
+from .geometry import hinge_zone, local_coordinates
+from .mesh import FEMesh, mesh
+from .modal import factorize
+
+__all__ = ["HingeStiffness", "calibrate", "calibrated", "face_moment_loads", "hinge_stiffness",
+           "section_rotation", "solve", "static"]
+
+
+def solve(model: FEModel, loads: dict[int, np.ndarray], solver: str = "auto") -> np.ndarray:
+    """Nodal displacements (n_nodes, dim) for nodal forces {node: force vector (N)}."""
+    f = np.zeros(model.K.shape[0])
+    for node, force in loads.items():
+        force = np.asarray(force, dtype=float)
+        f[model.dim * int(node): model.dim * int(node) + len(force)] += force
+    u = factorize(model.K_free, solver)(f[model.free])
+    return model.expand(u)
+
+
+def section_rotation(nodes: np.ndarray, u: np.ndarray) -> float:
+    """Best-fit rigid in-plane rotation (rad, counter-clockwise) of the displacements u of points ``nodes``."""
+    r = nodes[:, :2] - nodes[:, :2].mean(axis=0)
+    du = u[:, :2] - u[:, :2].mean(axis=0)
+    return float(np.sum(r[:, 0] * du[:, 1] - r[:, 1] * du[:, 0]) / np.sum(r * r))
+
+
+def static(model: FEModel, force: float = 1.0, solver: str = "auto") -> StaticResult:
+    """Port stiffness and amplification of the mechanism, hinge rotations under a force at the first port.
+
+    For every port, a force ``force`` (N) along its direction at its node, every other port free:
+    port_stiffness[p] = F / u_p; amplification[(p, q)] = u_q / u_p. Hinge rotations (relative rotation of the two
+    end cuts of each hinge zone) and the ``load`` belong to the first port's load case.
+    """
+    mech = model.mesh.mechanism
+    if mech is None or not mech.ports:
+        raise InputError("static FE analysis: the description has no port to load")
+    gs = {p.name: model.port_vector(p.name) for p in mech.ports}
+    rhs = np.column_stack([force * g for g in gs.values()])
+    solve_k = factorize(model.K_free, solver)
+    U = np.column_stack([solve_k(rhs[:, j]) for j in range(rhs.shape[1])])
+    names = list(gs)
+    stiffness, amplification = {}, {}
+    for j, p in enumerate(names):
+        u_in = gs[p] @ U[:, j]
+        stiffness[p] = force / u_in
+        for q in names:
+            if q != p:
+                amplification[(p, q)] = float(gs[q] @ U[:, j] / u_in)
+    u0 = model.expand(U[:, 0])
+    rotations = {}
+    for hinge in mech.hinges:
+        left, right = model.mesh.hinge_sections[hinge.name]
+        nodes = model.mesh.nodes
+        rotations[hinge.name] = (section_rotation(nodes[right], u0[right])
+                                 - section_rotation(nodes[left], u0[left]))
+    return StaticResult(port_stiffness=stiffness, amplification=amplification, hinge_rotations=rotations,
+                        load={"port": names[0], "force": force}, model="fem",
+                        assumptions=(*model.assumptions, "linear static, small displacements",
+                                     "hinge rotation: relative best-fit rotation of the cuts at the ends of the "
+                                     "hinge zone (neck plus end strips)"),
+                        details={"ndof": model.ndof, "idealization": model.idealization})
+
+
+def face_moment_loads(fmesh: FEMesh, face_nodes: np.ndarray, centre, normal, moment: float,
+                      thickness: float) -> dict[int, np.ndarray]:
+    """Nodal forces of a pure moment (N m, about z) applied as a linear traction on a straight face.
+
+    The traction is sigma = -M s / I along ``normal`` (outward), s the coordinate along the face from ``centre``
+    and I = b H^3 / 12; the consistent nodal forces come from 3-point Gauss quadrature on the quadratic edges.
+    """
+    nodes = fmesh.nodes
+    on_face = np.zeros(nodes.shape[0], dtype=bool)
+    on_face[face_nodes] = True
+    n = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
+    tangent = np.array([-n[1], n[0]])
+    s = (nodes[:, :2] - np.asarray(centre)) @ tangent
+    height = np.ptp(s[face_nodes])
+    inertia = thickness * height**3 / 12
+    edges = []
+    for a, b, m in ((0, 1, 3), (1, 2, 4), (2, 0, 5)):
+        sel = on_face[fmesh.cells[:, a]] & on_face[fmesh.cells[:, b]] & on_face[fmesh.cells[:, m]]
+        edges.append(fmesh.cells[sel][:, [a, b, m]])
+    edges = np.vstack(edges)
+    gauss = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
+    weights = np.array([5.0, 8.0, 5.0]) / 9.0
+    loads: dict[int, np.ndarray] = {}
+    for a, b, m in edges:
+        half = abs(s[b] - s[a]) / 2
+        for xi, w in zip(gauss, weights, strict=True):
+            shape = np.array([xi * (xi - 1) / 2, xi * (xi + 1) / 2, 1 - xi**2])
+            sq = shape @ s[[a, b, m]]
+            traction = -moment * sq / inertia * n * thickness  # per unit length of the face, N/m
+            for node, nval in zip((a, b, m), shape, strict=True):
+                loads[int(node)] = loads.get(int(node), np.zeros(2)) + w * half * nval * traction
+    return loads
+
+
+@dataclass(frozen=True, eq=False)
+class HingeStiffness:
+    """Rotational stiffness of one hinge from FE.
+
+    Attributes
+    ----------
+    stiffness : float
+        Neck stiffness M / theta with the strips' compliance removed, N m/rad.
+    rotation : float
+        Rotation read on the cut (rad) for ``moment``.
+    moment : float
+        Applied moment, N m.
+    strip_compliance : float
+        Beam compliance of the two end strips that was removed, rad/(N m).
+    model : FEModel
+        The model of the isolated hinge (for a CalculiX cross-check).
+    loads : dict
+        The nodal forces of the moment.
+    section : ndarray
+        Nodes of the cut where the rotation is read.
+    idealization : str
+    ndof : int
+    assumptions : tuple of str
+    details : dict
+        ``displacement``: the nodal displacements (n, 2) of the isolated hinge, m.
+    """
+
+    stiffness: float
+    rotation: float
+    moment: float
+    strip_compliance: float
+    model: FEModel
+    loads: dict[int, np.ndarray]
+    section: np.ndarray
+    idealization: str
+    ndof: int
+    assumptions: tuple[str, ...] = ()
+    details: dict[str, Any] = field(default_factory=dict)
+
+    def plot(self, ax=None):
+        """The deformed isolated hinge under the moment; returns the Axes."""
+        from .plots import plot_deformed
+
+        return plot_deformed(self.model.mesh, self.details["displacement"], ax=ax,
+                             title=f"hinge: K = {self.stiffness:.5g} N m/rad ({self.idealization})")
+
+    def stiffness_from_rotation(self, rotation: float) -> float:
+        """The neck stiffness for another solver's rotation of the same cut under the same loads."""
+        return 1.0 / (rotation / self.moment - self.strip_compliance)
+
+
+def block_height(profile) -> float:
+    """Height of the blocks of the isolated-hinge model: the end-face height, or the hinge length if larger.
+
+    Notch hinges end in faces as tall as the links they join (2R + t for a circular notch). A leaf or a flat
+    neck is as thin at its ends as in its middle and joins much taller bodies; blocks of its length in height
+    give it the root compliance it has in a mechanism.
+    """
+    return max(float(profile.height), float(profile.length))
+
+
+def _isolated_hinge(profile, material: Material, b: float) -> Mechanism:
+    """The hinge between two blocks, each twice the strip length long (at least the hinge length if taller)."""
+    probe = Hinge("hinge", ("clamp", "block"), np.zeros(2), 0.0, profile)
+    zone = hinge_zone(probe)
+    half, height = zone.length / 2, block_height(profile)
+    block = 2 * zone.strip if height == zone.height else max(2 * zone.strip, height)
+
+    def rect(x0, x1):
+        return np.array([[x0, -height / 2], [x1, -height / 2], [x1, height / 2], [x0, height / 2]])
+
+    mass = material.rho * b * block * height
+    clamp = Body("clamp", True, mass, np.array([-half - block / 2, 0.0]), 0.0, rect(-half - block, -half))
+    moving = Body("block", False, mass, np.array([half + block / 2, 0.0]), 0.0, rect(half, half + block))
+    return Mechanism("isolated hinge", "flexdyn.fem.static.hinge_stiffness", material, b, (clamp, moving),
+                     (probe,))
+
+
+def hinge_stiffness(profile, material: Material, b: float, idealization: str = "plane-stress",
+                    elements_across_neck: float = 4, body_size: float | None = None, moment: float = 1.0,
+                    solver: str = "auto", progress: Callable | None = None) -> HingeStiffness:
+    """FE rotational stiffness of a single hinge, N m/rad (compare with ``flexdyn.hinges.stiffness``).
+
+    Parameters
+    ----------
+    profile : hinge profile (``flexdyn.hinges.make_profile``)
+    material : Material
+    b : float
+        Out-of-plane width (plate thickness), m.
+    idealization : {"plane-stress", "plane-strain"}
+    elements_across_neck, body_size : mesh controls (see :func:`flexdyn.fem.mesh`)
+    moment : float
+        Applied moment, N m (linear: the stiffness does not depend on it).
+    """
+    if idealization not in ("plane-stress", "plane-strain"):
+        raise InputError(f"hinge stiffness: idealization '{idealization}' must be plane-stress or plane-strain")
+    mech = _isolated_hinge(profile, material, b)
+    zone = hinge_zone(mech.hinges[0])
+    fmesh = mesh(mech, elements_across_neck=elements_across_neck, body_size=body_size, progress=progress)
+    model = build(mech, fmesh, idealization, progress=progress)
+    loc = local_coordinates(zone, fmesh.nodes)
+    x_end = float(np.max(loc[:, 0]))
+    face = np.flatnonzero(np.abs(loc[:, 0] - x_end) < 1e-9 * zone.height)
+    loads = face_moment_loads(fmesh, face, zone.to_global([x_end, 0.0])[0], [np.cos(zone.axis),
+                              np.sin(zone.axis)], moment, b)
+    u = solve(model, loads, solver)
+    section = fmesh.hinge_sections[zone.name][1]
+    theta = section_rotation(fmesh.nodes[section], u[section])
+    modulus = material.E if idealization == "plane-stress" else material.E_plane_strain
+    # prismatic strips (blocks of the end-face height) bend as beams; strips inside taller blocks do not
+    prismatic = block_height(profile) == zone.height
+    strips = 2 * 12 * zone.strip / (modulus * b * zone.height**3) if prismatic else 0.0
+    stiffness = 1.0 / (theta / moment - strips)
+    assumptions = (
+        *model.assumptions,
+        "isolated hinge: left block clamped at the end of its strip, pure moment as a linear traction on the "
+        "right block's end face, rotation = best-fit rotation of the cut at the end of the right strip",
+        f"beam compliance of the two end strips ({zone.strip * 1e3:.3g} mm each) removed: "
+        f"{strips * moment / theta * 100:.3g} % of the rotation" if prismatic else
+        f"blocks {block_height(profile) * 1e3:.3g} mm tall (the hinge length): root compliance included",
+    )
+    return HingeStiffness(stiffness, theta, moment, strips, model, loads, section, idealization, model.ndof,
+                          assumptions, {"displacement": u})
+
+
+def calibrate(mech: Mechanism, idealization: str = "plane-stress", elements_across_neck: float = 4,
+              progress: Callable | None = None) -> dict[str, float]:
+    """FE rotational stiffness of every hinge of the mechanism, {hinge name: N m/rad}.
+
+    Each hinge is modelled in isolation (:func:`hinge_stiffness`) with the mechanism's material and plate
+    thickness; hinges known only by a stiffness keep it.
+    """
+    out = {}
+    cache: dict[tuple, float] = {}
+    for hinge in mech.hinges:
+        if hinge.profile is None:
+            if hinge.stiffness is None:
+                raise InputError(f"hinge '{hinge.name}': neither a profile nor a stiffness")
+            out[hinge.name] = float(hinge.stiffness)
+            continue
+        params = dict(hinge.profile.params)
+        if all(np.isscalar(v) for v in params.values()):  # identical notches are computed once
+            key = (hinge.profile.type, tuple(sorted((k, float(v)) for k, v in params.items())))
+        else:  # sampled or callable contours: no cheap identity, one FE model each
+            key = ("id", id(hinge.profile))
+        if key not in cache:
+            cache[key] = hinge_stiffness(hinge.profile, mech.material, mech.thickness, idealization,
+                                         elements_across_neck, progress=progress).stiffness
+        out[hinge.name] = cache[key]
+    return out
+
+
+def calibrated(mech: Mechanism, stiffness: dict[str, float]) -> Mechanism:
+    """A copy of the mechanism with ``Hinge.stiffness`` set from ``stiffness`` (the PRB engine uses it)."""
+    unknown = set(stiffness) - {h.name for h in mech.hinges}
+    if unknown:
+        raise InputError(f"calibration: no hinge named {', '.join(sorted(map(repr, unknown)))}")
+    hinges = tuple(dataclasses.replace(h, stiffness=float(stiffness[h.name])) if h.name in stiffness else h
+                   for h in mech.hinges)
+    return dataclasses.replace(mech, hinges=hinges)

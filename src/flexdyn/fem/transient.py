@@ -1,0 +1,142 @@
+"""Damped forced and transient response of the FE model by modal superposition, and the FRF.
+
+Damping is modal: each retained mode r gets a ratio zeta_r, either given (modal damping) or from a Rayleigh law
+C = alpha M + beta K, zeta_r = alpha / (2 omega_r) + beta omega_r / 2, whose alpha and beta can be fitted to
+given ratios (:func:`rayleigh_fit`). Rayleigh damping is diagonal in the undamped modes, so modal superposition
+is exact for it apart from the truncation to the retained modes.
+
+Examples
+--------
+>>> import numpy as np
+>>> alpha, beta = rayleigh_fit([100.0, 1000.0], [0.01, 0.01])
+>>> np.round(rayleigh_ratios([100.0, 1000.0], alpha, beta), 6)
+array([0.01, 0.01])
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal
+
+from ..errors import InputError
+from ..results import FrequencyResponse, ModalResult, TimeResponse
+from .assembly import FEModel
+
+__all__ = ["damping_ratios", "frf", "rayleigh_fit", "rayleigh_ratios", "response"]
+
+
+def rayleigh_fit(frequencies, ratios) -> tuple[float, float]:
+    """Least-squares (alpha, beta) of C = alpha M + beta K reproducing ``ratios`` at ``frequencies`` (Hz).
+
+    With two frequencies the fit is exact; with more it minimises the squared ratio error.
+    """
+    w = 2 * np.pi * np.asarray(frequencies, dtype=float)
+    z = np.asarray(ratios, dtype=float)
+    if w.size != z.size or w.size == 0:
+        raise InputError("Rayleigh fit: give as many damping ratios as frequencies (at least one)")
+    A = np.column_stack([1 / (2 * w), w / 2])
+    if w.size == 1:  # one ratio: stiffness-proportional damping through it
+        return 0.0, float(2 * z[0] / w[0])
+    (alpha, beta), *_ = np.linalg.lstsq(A, z, rcond=None)
+    return float(alpha), float(beta)
+
+
+def rayleigh_ratios(frequencies, alpha: float, beta: float) -> np.ndarray:
+    """zeta_r = alpha / (2 omega_r) + beta omega_r / 2 at ``frequencies`` (Hz)."""
+    w = 2 * np.pi * np.asarray(frequencies, dtype=float)
+    return alpha / (2 * w) + beta * w / 2
+
+
+def damping_ratios(modes: ModalResult, modal=None, rayleigh=None, fit=None) -> tuple[np.ndarray, str]:
+    """Damping ratios of the retained modes and a description of the damping model.
+
+    Exactly one of: ``modal`` (ratios; the last applies to the higher modes), ``rayleigh`` (alpha, beta), ``fit``
+    ({"frequencies": Hz, "ratios": zeta} for a Rayleigh fit); none takes ``modes.damping_ratios``.
+    """
+    f = np.asarray(modes.frequencies)
+    given = [x is not None for x in (modal, rayleigh, fit)]
+    if sum(given) > 1:
+        raise InputError("damping: give only one of modal ratios, Rayleigh coefficients or a Rayleigh fit")
+    if modal is not None:
+        modal = list(np.atleast_1d(modal))
+        if any(z < 0 for z in modal):
+            raise InputError(f"modal damping ratios {modal}: must be >= 0")
+        return np.array([modal[min(i, len(modal) - 1)] for i in range(len(f))], dtype=float), \
+            "modal damping ratios " + ", ".join(f"{z:g}" for z in modal)
+    if fit is not None:
+        rayleigh = rayleigh_fit(fit["frequencies"], fit["ratios"])
+    if rayleigh is not None:
+        alpha, beta = rayleigh
+        return rayleigh_ratios(f, alpha, beta), f"Rayleigh damping C = {alpha:.6g} M + {beta:.6g} K"
+    return np.asarray(modes.damping_ratios, dtype=float), "damping ratios of the modal result"
+
+
+def _port_modal(model: FEModel, modes: ModalResult, ports):
+    mech = model.mesh.mechanism
+    names = [p.name for p in mech.ports] if ports is None else list(ports)
+    for name in names:
+        if name not in {p.name for p in mech.ports}:
+            raise InputError(f"port '{name}' does not exist")
+    return names, {name: model.port_vector(name) @ modes.shapes for name in names}
+
+
+def frf(model: FEModel, modes: ModalResult, f, inputs=None, outputs=None, **damping) -> FrequencyResponse:
+    """Receptance H[(input, output)](f) = sum_r phi_out,r phi_in,r / (omega_r^2 - omega^2 + 2 i zeta_r omega_r omega).
+
+    ``damping`` keywords as in :func:`damping_ratios`. Modal truncation: only the modes in ``modes`` contribute
+    (the residual flexibility of the others is not added).
+    """
+    zeta, how = damping_ratios(modes, **damping)
+    f = np.asarray(f, dtype=float)
+    w = 2 * np.pi * f[:, None]
+    wr = modes.omega[None, :]
+    denominator = wr**2 - w**2 + 2j * zeta[None, :] * wr * w
+    ins, phi_in = _port_modal(model, modes, inputs)
+    outs, phi_out = _port_modal(model, modes, outputs)
+    H = {(i, o): (phi_out[o] * phi_in[i] / denominator).sum(axis=1) for i in ins for o in outs}
+    return FrequencyResponse(f, H, model="fem", assumptions=(
+        *modes.assumptions, f"{how}", f"modal superposition of {len(modes.frequencies)} modes (no residual)"))
+
+
+def response(model: FEModel, modes: ModalResult, t, forces=None, initial_forces=None, outputs=None,
+             **damping) -> TimeResponse:
+    """Displacement, velocity and acceleration at ports by modal superposition.
+
+    Parameters
+    ----------
+    model, modes : the FE model and its modes (``flexdyn.fem.modal``)
+    t : array, uniformly spaced time, s
+    forces : dict of port name to array (len(t)), N
+        Force along each port's direction, linear between samples (the modal integration is exact for it).
+    initial_forces : dict of port name to float, N
+        Start at rest from the static deflection under these port forces (then released): q_r(0) =
+        phi_r . F / omega_r^2.
+    outputs : ports to report (default all)
+    damping : as in :func:`damping_ratios`
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-6, atol=0):
+        raise InputError("time: must be an increasing, uniformly spaced array of at least 2 samples")
+    zeta, how = damping_ratios(modes, **damping)
+    wr = modes.omega
+    n = len(wr)
+    load = np.zeros((n, t.size))
+    for name, values in (forces or {}).items():
+        values = np.broadcast_to(np.asarray(values, dtype=float), t.shape)
+        load += np.outer(model.port_vector(name) @ modes.shapes, values)
+    q0 = np.zeros(n)
+    for name, value in (initial_forces or {}).items():
+        q0 += (model.port_vector(name) @ modes.shapes) * float(value) / wr**2
+    q = np.zeros((n, t.size))
+    qd = np.zeros((n, t.size))
+    for r in range(n):
+        system = signal.StateSpace([[0.0, 1.0], [-wr[r] ** 2, -2 * zeta[r] * wr[r]]], [[0.0], [1.0]],
+                                   np.eye(2), np.zeros((2, 1)))
+        _, _, x = signal.lsim(system, load[r], t - t[0], X0=[q0[r], 0.0], interp=True)
+        q[r], qd[r] = x[:, 0], x[:, 1]
+    qdd = load - 2 * (zeta * wr)[:, None] * qd - (wr**2)[:, None] * q
+    outs, phi = _port_modal(model, modes, outputs)
+    return TimeResponse(t, {o: phi[o] @ q for o in outs}, {o: phi[o] @ qd for o in outs},
+                        {o: phi[o] @ qdd for o in outs}, {o: "m" for o in outs}, model="fem",
+                        method=f"modal superposition of {n} modes, exact for piecewise-linear forces (lsim)",
+                        assumptions=(*modes.assumptions, how))
