@@ -1,0 +1,207 @@
+"""``flexdyn damping``: frequency and damping from measured free decay, before and after a treatment."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from ..errors import InputError
+from ._common import console, print_json, to_jsonable
+
+__all__ = ["register"]
+
+_HELP = (
+    "Identify frequency and damping of the modes in free-decay records (CSV, NPY, UFF 58, WAV).\n\n"
+    "FILE... are records of one state (repeated impacts are summarized: mean, std, confidence interval); "
+    "give --after FILE... for the state after a treatment to compare them (zeta ratio with a confidence "
+    "interval).\n\n"
+    "Default method: variable-projection least squares of damped sinusoids, CRLB uncertainties."
+)
+
+
+def _parse_band(text: str | None):
+    if text is None:
+        return None
+    parts = text.split(":")
+    if len(parts) != 2:
+        raise InputError(f"--band {text!r}: write it as LO:HI in Hz, e.g. 700:1000")
+    try:
+        lo, hi = (float(p) if p.strip() else None for p in parts)
+    except ValueError:
+        raise InputError(f"--band {text!r}: LO and HI must be numbers in Hz") from None
+    lo = 0.0 if lo is None else lo
+    if hi is None or not (0 <= lo < hi):
+        raise InputError(f"--band {text!r}: need 0 <= LO < HI")
+    return lo, hi
+
+
+def _split_after(tokens: list[str]) -> tuple[list[str], list[str]]:
+    before, after, target = [], [], None
+    target = before
+    for token in tokens:
+        if token == "--after":
+            if target is after:
+                raise InputError("--after given twice")
+            target = after
+        elif token.startswith("--"):
+            raise InputError(f"unknown option {token!r} (see flexdyn damping --help)")
+        else:
+            target.append(token)
+    if target is after and not after:
+        raise InputError("--after needs at least one FILE")
+    return before, after
+
+
+def _mode_table(title, result):
+    from rich.table import Table
+
+    table = Table(title=title)
+    for column in ("f_d [Hz]", "± std", "zeta", "± std", "amplitude", "uncertainty"):
+        table.add_column(column, justify="right")
+    for m in result.modes:
+        table.add_row(f"{m.frequency:.6g}", f"{m.frequency_std:.2g}", f"{m.damping_ratio:.5g}",
+                      f"{m.damping_ratio_std:.2g}", f"{m.amplitude:.4g}", m.uncertainty)
+    return table
+
+
+def _summary_table(title, summaries):
+    from rich.table import Table
+
+    table = Table(title=title)
+    for column in ("f_d [Hz]", "std", "zeta mean", "std", "95 % CI", "std/mean", "scatter/CRLB", "records"):
+        table.add_column(column, justify="right")
+    for s in summaries:
+        rel = s.damping_ratio_std / s.damping_ratio if s.damping_ratio else float("nan")
+        table.add_row(f"{s.frequency:.6g}", f"{s.frequency_std:.2g}", f"{s.damping_ratio:.5g}",
+                      f"{s.damping_ratio_std:.2g}", f"{s.damping_ratio_ci[0]:.4g} .. {s.damping_ratio_ci[1]:.4g}",
+                      f"{rel:.1%}", f"{s.scatter_over_bound:.3g}", str(s.records))
+    return table
+
+
+def _print_results(label, results, summaries):
+    for result in results:
+        console.print(_mode_table(f"{label}{result.record.name}: {result.method}, residual std "
+                                  f"{result.residual_std:.3g}", result))
+        if result.dropped:
+            console.print(f"  {len(result.dropped)} candidate(s) not reported (reasons in --json 'dropped')")
+        for warning in result.warnings:
+            console.print(f"  [yellow]warning[/yellow]: {warning}")
+    if len(results) > 1:
+        console.print(_summary_table(f"{label}across {len(results)} records", summaries))
+
+
+def _save_figures(folder: Path, results, comparison):
+    import matplotlib.pyplot as plt
+
+    used = set()
+    for result in results:
+        stem = Path(result.record.source).stem
+        while stem in used:
+            stem += "_"
+        used.add(stem)
+        for kind in ("fit", "envelope", "spectrum"):
+            fig = result.plot(kind)
+            for suffix in ("png", "svg"):
+                fig.savefig(folder / f"{stem}_{kind}.{suffix}", dpi=120)
+            plt.close(fig)
+    if comparison is not None:
+        fig = comparison.plot()
+        for suffix in ("png", "svg"):
+            fig.savefig(folder / f"before_after.{suffix}", dpi=120)
+        plt.close(fig)
+
+
+def register(app: typer.Typer) -> None:
+    @app.command(
+        help=_HELP,
+        context_settings={"ignore_unknown_options": True, "allow_extra_args": False},
+    )
+    def damping(
+        files: Annotated[list[str] | None, typer.Argument(metavar="FILE... [--after FILE...]",
+                                                          help="records (then --after and the treated ones)")] = None,
+        channel: Annotated[str | None, typer.Option(help="response channel (name or column index)")] = None,
+        method: Annotated[str, typer.Option(help="auto|nls|pencil|logdec|logdec-paper|logdec-regression|"
+                                                 "hilbert|half-power")] = "auto",
+        band: Annotated[str | None, typer.Option(help="frequency band LO:HI in Hz")] = None,
+        modes: Annotated[int | None, typer.Option(help="number of modes (default: automatic, BIC)")] = None,
+        fs: Annotated[str | None, typer.Option(help="sampling rate when the file has no time column")] = None,
+        quantity: Annotated[str | None, typer.Option(help="acceleration|velocity|displacement")] = None,
+        interval: Annotated[str, typer.Option(help="before/after interval: welch|bootstrap")] = "welch",
+        synthetic: Annotated[str | None, typer.Option(
+            help="analyse the paper's emulated test instead of files: before|after (or both: before,after)")] = None,
+        seed: Annotated[int, typer.Option(help="seed of --synthetic records")] = 0,
+        save: Annotated[Path | None, typer.Option(help="write the --synthetic record(s) to this file "
+                                                       "(.npy/.csv/.uff/.wav; -after added for the second)")] = None,
+        as_json: Annotated[bool, typer.Option("--json", help="machine-readable output (SI units)")] = False,
+        out: Annotated[Path | None, typer.Option(help="folder for figures and damping.json")] = None,
+    ) -> None:
+        from ..identify import compare_treatments, identify, read_record, summarize
+        from ..identify import synthetic as synth
+        from ..identify.writers import write_record
+
+        before_files, after_files = _split_after(list(files or []))
+        band_hz = _parse_band(band)
+        if synthetic is not None:
+            states = [s.strip() for s in synthetic.split(",")]
+            if any(s not in ("before", "after") for s in states) or not states or len(states) > 2:
+                raise InputError(f"--synthetic {synthetic!r}: use before, after or before,after")
+            if before_files or after_files:
+                raise InputError("--synthetic replaces FILE...; give one or the other")
+            generated = [synth.paper_record(s, seed=seed + k) for k, s in enumerate(states)]
+            if save is not None:
+                for k, record in enumerate(generated):
+                    target = save if k == 0 else save.with_name(f"{save.stem}-after{save.suffix}")
+                    write_record(record, target)
+                    if not as_json:
+                        console.print(f"wrote {target}")
+            before_records = [generated[0]]
+            after_records = generated[1:]
+        else:
+            if not before_files:
+                raise InputError("give at least one FILE (or --synthetic before)")
+            before_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in before_files]
+            after_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in after_files]
+        options = {"method": method, "band": band_hz, "modes": modes}
+        before = [identify(r, **options) for r in before_records]
+        after = [identify(r, **options) for r in after_records]
+        summary_before = summarize(before)
+        summary_after = summarize(after) if after else ()
+        comparison = compare_treatments(before, after, interval=interval) if after else None
+        data = {
+            "records": [r.to_dict() for r in before],
+            "summary": [s.to_dict() for s in summary_before],
+        }
+        if after:
+            data["after"] = {"records": [r.to_dict() for r in after], "summary": [s.to_dict() for s in summary_after]}
+            data["comparison"] = comparison.to_dict()
+        if out is not None:
+            from ..outputs import output_folder
+
+            with output_folder(out) as staging:
+                _save_figures(staging, before + after, comparison)
+                (staging / "damping.json").write_text(json.dumps(to_jsonable(data), indent=2))
+        if as_json:
+            print_json(data)
+            return
+        _print_results("", before, summary_before)
+        if after:
+            _print_results("after: ", after, summary_after)
+            c = comparison
+            console.rule(f"[bold]before -> after, mode near {c.frequency:.5g} Hz")
+            console.print(f"  zeta {sum(c.zeta_before) / len(c.zeta_before):.5g} -> "
+                          f"{sum(c.zeta_after) / len(c.zeta_after):.5g}: ratio {c.zeta_ratio:.4g}, "
+                          f"{c.confidence:.0%} CI [{c.zeta_ratio_ci[0]:.4g}, {c.zeta_ratio_ci[1]:.4g}] "
+                          f"({c.interval}), p = {c.p_value:.3g}")
+            console.print(f"  frequency shift {c.frequency_shift:+.4g} Hz, CI [{c.frequency_shift_ci[0]:+.4g}, "
+                          f"{c.frequency_shift_ci[1]:+.4g}]")
+            console.print(f"  2 % settling time {c.settling_time_before:.4g} s -> {c.settling_time_after:.4g} s "
+                          f"(reduction {c.settling_time_reduction:.1%})")
+            console.print(f"  peak amplitude {c.peak_amplitude_before:.4g} -> {c.peak_amplitude_after:.4g} "
+                          f"(reduction {c.peak_amplitude_reduction:.1%})")
+            for note in c.assumptions:
+                console.print(f"  note: {note}")
+        if out is not None:
+            console.print(f"figures and damping.json written to {out}/")

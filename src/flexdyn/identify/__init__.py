@@ -1,0 +1,41 @@
+"""Frequency and damping from measured free decay, as well as the data allow, with uncertainties.
+
+Read a record (:func:`read_record`: CSV, NPY, UFF 58, WAV; :func:`write_record` writes them), :func:`identify`
+its modes (default: variable-projection least squares started from the matrix pencil, CRLB uncertainties),
+:func:`summarize` repeated impacts, :func:`compare_treatments` before and after a damping treatment.
+:mod:`.synthetic` makes records with known truth, including the paper's test.
+
+Examples
+--------
+>>> from flexdyn.identify import identify, synthetic
+>>> result = identify(synthetic.paper_record("after", seed=0))
+>>> [round(m.frequency) for m in result.modes]
+[39, 180]
+"""
+
+from . import synthetic
+from .compare import TreatmentComparison, compare_treatments
+from .core import METHODS, identify
+from .crlb import crlb, crlb_single_mode_asymptotic
+from .readers import read_record
+from .record import Record
+from .results import DroppedMode, IdentificationResult, IdentifiedMode, ModeSummary, summarize
+from .writers import write_record
+
+__all__ = [
+    "METHODS",
+    "DroppedMode",
+    "IdentificationResult",
+    "IdentifiedMode",
+    "ModeSummary",
+    "Record",
+    "TreatmentComparison",
+    "compare_treatments",
+    "crlb",
+    "crlb_single_mode_asymptotic",
+    "identify",
+    "read_record",
+    "summarize",
+    "synthetic",
+    "write_record",
+]

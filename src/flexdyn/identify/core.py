@@ -1,0 +1,592 @@
+"""``identify``: frequency and damping of the modes of a free decay, with uncertainties.
+
+Pipeline: :func:`~.preprocess.prepare` (onset, offset, end) -> optional band-pass (``band``) -> estimator ->
+result. The default estimator (``auto`` = ``nls``) is variable-projection least squares of a sum of damped
+sinusoids (:mod:`.estimators.varpro`), started from the matrix pencil (:mod:`.estimators.pencil`), with every
+candidate mode fitted jointly (close modes included) and the model order chosen by the Bayesian information
+criterion: a mode stays when removing it raises ``N ln(RSS) + 4 ln(N)`` per mode. Candidates that are rejected
+(growing, too slow to be a mode, too heavily damped, outside the band, beyond ``modes``, not significant) are
+reported in ``dropped`` with the reason. Uncertainties are the CRLB at the fitted residual noise (:mod:`.crlb`).
+
+Band-pass. With ``band=(lo, hi)`` the decay is filtered (4th-order Butterworth, forwards and backwards, so
+zero phase) and the filter's transients at both ends are left out (``8 / bandwidth`` seconds each). Filtering
+keeps the poles of every mode; amplitudes are divided by the filter gain and carried back to the onset. Modes
+found outside the band are fitted as nuisance terms and not reported. The noise of the filtered residual is
+converted to the white-noise level of the full band (``s sqrt((fs/2) / B_eff)``, ``B_eff`` the filter's noise
+bandwidth) before the CRLB is taken.
+
+Single-mode estimators (``logdec``, ``logdec-regression``, ``hilbert``, ``half-power``) work on the strongest
+mode in the band; when no band is given, the mode is isolated by a band-pass half-way to its neighbours and at
+most up to 3 f0 (wide-band noise biases every sampled peak upwards), stated in the assumptions.
+``logdec-paper`` reads the raw trace, as the paper did.
+Their uncertainties come from a parametric bootstrap: their own estimate plus white noise at the measured level,
+through the same processing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import butter, sosfiltfilt, sosfreqz
+from threadpoolctl import threadpool_limits
+
+from ..errors import InputError
+from ._relations import modal_from_pole
+from .crlb import crlb
+from .estimators import (
+    half_power,
+    hilbert_envelope,
+    logdec_n_periods,
+    logdec_paper,
+    logdec_regression,
+    matrix_pencil,
+    spectral_peaks,
+    varpro_fit,
+)
+from .estimators.varpro import LONG_RECORD
+from .model import basis
+from .preprocess import prepare
+from .record import Record
+from .results import DroppedMode, IdentificationResult, IdentifiedMode
+
+__all__ = ["METHODS", "identify"]
+
+METHODS = ("auto", "nls", "pencil", "logdec", "logdec-paper", "logdec-regression", "hilbert", "half-power")
+SINGLE_MODE = ("logdec", "logdec-paper", "logdec-regression", "hilbert", "half-power")
+MAX_CANDIDATES = 40  # modes fitted jointly at most (cost grows as N K^2)
+MAX_ZETA = 0.3  # heavier damping than this is not a resonance a free decay can show in a few cycles
+
+
+# --------------------------------------------------------------------------------------------- band-pass
+class _Band:
+    """A zero-phase band-pass and what it does to amplitudes, noise and the usable samples."""
+
+    def __init__(self, band, dt, size):
+        lo, hi = float(band[0]), float(band[1])
+        nyquist = 0.5 / dt
+        if not (0 <= lo < hi):
+            raise InputError(f"--band {lo:g}:{hi:g}: need 0 <= LO < HI")
+        if lo >= nyquist:
+            raise InputError(f"--band {lo:g}:{hi:g}: LO is above the Nyquist frequency {nyquist:g} Hz")
+        hi = min(hi, 0.98 * nyquist)
+        self.band = (lo, hi)
+        if lo > 0:
+            self.sos = butter(4, [lo, hi], btype="bandpass", fs=1.0 / dt, output="sos")
+        else:
+            self.sos = butter(4, hi, btype="lowpass", fs=1.0 / dt, output="sos")
+        self.skip = int(np.ceil(8.0 / ((hi - lo) * dt)))
+        if size - 2 * self.skip < 32:
+            raise InputError(
+                f"--band {lo:g}:{hi:g}: the filter needs {self.skip} samples to settle at each end, the decay has "
+                f"{size}; widen the band or use a longer record"
+            )
+        f, h = sosfreqz(self.sos, worN=16384, fs=1.0 / dt)
+        self._f, self._gain = f, np.abs(h) ** 2  # forwards and backwards: |H|^2
+        self.noise_bandwidth = float(np.trapezoid(self._gain**2, f))
+        self.white_factor = float(np.sqrt(nyquist / self.noise_bandwidth))
+
+        # after filtering, the content lies below hi: keep every q-th sample with fs/q >= 2.5 hi
+        self.stride = max(1, int(np.floor(1.0 / (2.5 * hi * dt))))
+        self.decimated_white_factor = float(np.sqrt(nyquist / self.stride / self.noise_bandwidth))
+
+    def apply(self, y, decimate: bool = False):
+        z = sosfiltfilt(self.sos, y)[self.skip : y.size - self.skip]
+        return z[:: self.stride] if decimate else z
+
+    def gain(self, frequency):
+        return np.interp(frequency, self._f, self._gain)
+
+    def contains(self, frequency):
+        return (frequency >= self.band[0]) & (frequency <= self.band[1])
+
+
+# --------------------------------------------------------------------------------------------- helpers
+def _energy(amplitude, sigma, duration):
+    # sum of squares of A exp(-sigma t) cos(...) over the record, per unit dt
+    sigma = np.maximum(sigma, 1e-12)
+    return amplitude**2 * (1.0 - np.exp(-2.0 * sigma * duration)) / (4.0 * sigma)
+
+
+def _linear_amplitudes(y, dt, sigma, omega):
+    t = np.arange(y.size) * dt
+    phi = basis(t, sigma, omega, offset=True)
+    if y.size > LONG_RECORD and phi.shape[1] <= 17:
+        # normal equations: one matrix product instead of an SVD of a long N x p matrix
+        coefficients = np.linalg.solve(phi.T @ phi, phi.T @ y)
+    else:
+        coefficients, *_ = np.linalg.lstsq(phi, y, rcond=None)
+    residual = y - phi @ coefficients
+    return coefficients, residual
+
+
+def _modes_from_fit(t, sigma, omega, a, b, noise_std, gain, shift, uncertainty="crlb"):
+    """IdentifiedModes from fitted parameters, with the CRLB; amplitudes back to the onset (shift s) / gain."""
+    bound = crlb(t, sigma, omega, a, b, noise_std, offset=True)
+    frequency, zeta = modal_from_pole(sigma, omega)
+    modes = []
+    for k in range(len(sigma)):
+        c = (a[k] - 1j * b[k]) * np.exp(-(-sigma[k] + 1j * omega[k]) * shift) / gain[k]
+        modes.append(
+            IdentifiedMode(
+                frequency=float(frequency[k]),
+                damping_ratio=float(zeta[k]),
+                frequency_std=float(bound.frequency_std[k]),
+                damping_ratio_std=float(bound.damping_ratio_std[k]),
+                amplitude=float(abs(c)),
+                phase=float(np.angle(c)),
+                amplitude_std=float(bound.amplitude_std[k] * abs(c) / max(np.hypot(a[k], b[k]), 1e-300)),
+                uncertainty=uncertainty,
+            )
+        )
+    return modes
+
+
+def _screen(sigma, omega, amplitude, duration, dt, band):
+    """Split pencil poles into (keep, dropped): growing, too slow, too damped, out of band (nuisance)."""
+    frequency, zeta = modal_from_pole(sigma, omega)
+    keep, nuisance, dropped = [], [], []
+    for k in range(len(sigma)):
+        f, z, amp = float(frequency[k]), float(zeta[k]), float(abs(amplitude[k]))
+        if sigma[k] <= 0:
+            dropped.append(DroppedMode(f, z, amp, "not decaying (zeta <= 0): noise, a drift or a stationary tone"))
+        elif f * duration < 2.0:
+            dropped.append(DroppedMode(f, z, amp, "fewer than 2 cycles in the record: treated as trend"))
+        elif z > MAX_ZETA:
+            dropped.append(DroppedMode(f, z, amp, f"damping ratio above {MAX_ZETA}: noise or trend, not a mode"))
+        elif band is not None and not band.contains(f):
+            if z <= 0.1:
+                nuisance.append(k)
+            else:
+                dropped.append(DroppedMode(f, z, amp, "outside --band"))
+        else:
+            keep.append(k)
+    return keep, nuisance, dropped
+
+
+def _bic_prune(y, dt, sigma, omega, protected):
+    """Indices of modes whose removal does not raise the BIC (N ln RSS + 4 ln N per mode)."""
+    n = y.size
+    long = n > LONG_RECORD and len(sigma) <= 8
+    if long:
+        # one basis and its Gram matrix give every sub-model's RSS: yy - b_S^T G_SS^-1 b_S
+        phi = basis(np.arange(n) * dt, sigma, omega, offset=True)
+        gram, b, yy = phi.T @ phi, phi.T @ y, float(y @ y)
+
+        def rss_of(columns):
+            return yy - float(b[columns] @ np.linalg.solve(gram[np.ix_(columns, columns)], b[columns]))
+
+        rss = rss_of(np.arange(phi.shape[1]))
+    else:
+        _, residual = _linear_amplitudes(y, dt, sigma, omega)
+        rss = float(residual @ residual)
+    failing = []
+    for k in range(len(sigma)):
+        if k in protected:
+            continue
+        others = np.arange(len(sigma)) != k
+        if long:
+            columns = np.array([c for c in range(2 * len(sigma) + 1) if c not in (2 * k, 2 * k + 1)])
+            rss_k = rss_of(columns)
+        else:
+            _, r_k = _linear_amplitudes(y, dt, sigma[others], omega[others])
+            rss_k = float(r_k @ r_k)
+        delta = n * np.log(max(rss_k, 1e-300) / max(rss, 1e-300)) - 4.0 * np.log(n)
+        if delta < 0:
+            failing.append((k, delta))
+    return failing
+
+
+def _bic(rss, n, n_modes):
+    return n * np.log(max(rss, 1e-300)) + 4.0 * n_modes * np.log(n)
+
+
+def _add_from_residual(y, dt, fit, is_nuisance, band, duration, max_added=6):
+    """Greedy forward step: seed a mode at the largest residual spectral peak, keep it when the BIC falls.
+
+    The pencil's noise threshold misses weak, fast-decaying modes that the full-record fit can still resolve;
+    this is where they are found (and where a silent drop would otherwise happen).
+    """
+    added = 0
+    n = y.size
+    for _ in range(max_added):
+        # a low threshold (3 x the median level): the BIC, not the threshold, decides whether a mode is real
+        peaks = spectral_peaks(
+            fit.residual, dt, band=None if band is None else band.band, max_peaks=1, prominence=3.0
+        )
+        if peaks.frequency.size == 0:
+            break
+        f0, z0 = float(peaks.frequency[0]), float(min(peaks.damping_ratio[0], 0.1))
+        if f0 * duration < 2.0:
+            break
+        omega0 = 2 * np.pi * f0
+        sigma0 = z0 * omega0
+        trial = varpro_fit(y, dt, np.append(fit.sigma, sigma0), np.append(fit.omega, omega0), offset=True)
+        f_new, z_new = modal_from_pole(trial.sigma[-1], trial.omega[-1])
+        valid = trial.sigma[-1] > 0 and z_new <= MAX_ZETA and np.all(trial.sigma > 0)
+        rss_old = float(fit.residual @ fit.residual)
+        rss_new = float(trial.residual @ trial.residual)
+        k = fit.sigma.size
+        if not valid or _bic(rss_new, n, k + 1) >= _bic(rss_old, n, k):
+            break
+        fit = trial
+        outside = band is not None and not band.contains(f_new)
+        is_nuisance = np.append(is_nuisance, outside)
+        added += 1
+    return fit, is_nuisance, added
+
+
+# --------------------------------------------------------------------------------------------- NLS / pencil
+def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_energy=1e-4):
+    duration = y.size * dt
+    warnings = []
+    peaks = spectral_peaks(y, dt)
+    f_max = float(np.max(peaks.frequency)) * 1.3 if peaks.frequency.size else None
+    order = None if n_modes is None else 2 * n_modes + 1
+    if method == "pencil":
+        # the estimator itself: a long pencil (L near N/3 is the statistically efficient choice)
+        pencil = matrix_pencil(y, dt, order=order, f_max=f_max, max_lag=500, max_rows=20000)
+    else:
+        # only a start for the fit: a short pencil is enough and cheap
+        pencil = matrix_pencil(y, dt, order=order, f_max=f_max, max_lag=120, max_rows=8000)
+    criterion = pencil.criterion
+    keep, nuisance, dropped = _screen(pencil.sigma, pencil.omega, pencil.amplitude, duration, dt, band)
+    if not keep:
+        reasons = "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped) or "none above the noise"
+        raise InputError(f"no decaying mode found in the record ({'band ' + str(band.band) if band else 'full band'}"
+                         f"): {reasons}")
+    energy = _energy(np.abs(pencil.amplitude), pencil.sigma, duration)
+    if n_modes is not None and len(keep) > n_modes:
+        keep = sorted(keep, key=lambda k: -energy[k])
+        for k in keep[n_modes:]:
+            f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
+            amp = float(abs(pencil.amplitude[k]))
+            dropped.append(DroppedMode(float(f), float(z), amp, f"beyond --modes {n_modes}"))
+        keep = keep[:n_modes]
+    # out-of-band terms only matter when they carry energy that leaks into the band
+    top = max(energy[k] for k in keep)
+    for k in [k for k in nuisance if energy[k] < 1e-3 * top]:
+        f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
+        dropped.append(DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])), "outside --band"))
+    nuisance = [k for k in nuisance if energy[k] >= 1e-3 * top]
+    if len(keep) + len(nuisance) > MAX_CANDIDATES:
+        ranked = sorted(list(keep) + list(nuisance), key=lambda k: -energy[k])
+        for k in ranked[MAX_CANDIDATES:]:
+            f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
+            dropped.append(DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])),
+                                       f"weakest beyond the {MAX_CANDIDATES} candidates a fit takes"))
+        chosen = set(ranked[:MAX_CANDIDATES])
+        keep = [k for k in keep if k in chosen]
+        nuisance = [k for k in nuisance if k in chosen]
+    index = list(keep) + list(nuisance)
+    sigma, omega = pencil.sigma[index], pencil.omega[index]
+    is_nuisance = np.array([False] * len(keep) + [True] * len(nuisance))
+    t = np.arange(y.size) * dt
+    if method == "pencil":
+        coefficients, residual = _linear_amplitudes(y, dt, sigma, omega)
+        a, b = coefficients[0:-1:2], coefficients[1:-1:2]
+        offset = float(coefficients[-1])
+        iterations = 0
+    else:
+        for _ in range(6):
+            fit = varpro_fit(y, dt, sigma, omega, offset=True)
+            if not fit.converged:
+                warnings.append(f"nls: {fit.message}")
+            sigma, omega = fit.sigma, fit.omega
+            bad = [k for k in range(len(sigma)) if sigma[k] <= 0 or modal_from_pole(sigma[k], omega[k])[1] > MAX_ZETA]
+            # non-decaying modes go first; the BIC is only meaningful among physical ones
+            failing = [] if (n_modes is not None or bad) else _bic_prune(y, dt, sigma, omega, protected=set())
+            remove = sorted(set(bad) | {k for k, _ in failing})
+            if not remove:
+                break
+            for k in remove:
+                f, z = modal_from_pole(sigma[k], omega[k])
+                amp = float(np.hypot(fit.a[k], fit.b[k]))
+                if is_nuisance[k]:
+                    continue
+                reason = (
+                    "not decaying after the fit"
+                    if sigma[k] <= 0
+                    else f"damping ratio above {MAX_ZETA} after the fit"
+                    if k in bad
+                    else "not significant: removing it does not raise the BIC"
+                )
+                dropped.append(DroppedMode(float(f), float(z), amp, reason))
+            mask = np.ones(len(sigma), dtype=bool)
+            mask[remove] = False
+            sigma, omega, is_nuisance = sigma[mask], omega[mask], is_nuisance[mask]
+            if not np.any(~is_nuisance):
+                raise InputError("no significant decaying mode in the record: " +
+                                 "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped))
+        else:
+            fit = varpro_fit(y, dt, sigma, omega, offset=True)
+            sigma, omega = fit.sigma, fit.omega
+        if n_modes is None and len(sigma) <= 10 and y.size <= LONG_RECORD:
+            fit, is_nuisance, added = _add_from_residual(y, dt, fit, is_nuisance, band, duration)
+            if added:
+                criterion += f"; {added} weak mode(s) added from residual spectrum peaks (kept as they lower the BIC)"
+        elif n_modes is None and y.size > LONG_RECORD:
+            criterion += f"; residual search for weak modes skipped (record longer than {LONG_RECORD} samples)"
+        sigma, omega = fit.sigma, fit.omega
+        a, b, offset, residual, iterations = fit.a, fit.b, fit.offset, fit.residual, fit.iterations
+    p = 4 * len(sigma) + 1
+    residual_std = float(np.sqrt(residual @ residual / max(y.size - p, 1)))
+    noise_std = residual_std * white_factor
+    gain = np.ones(len(sigma)) if band is None else band.gain(omega / (2 * np.pi))
+    modes = _modes_from_fit(t, sigma, omega, a, b, noise_std, gain, shift)
+    for k in np.nonzero(is_nuisance)[0]:
+        m = modes[k]
+        dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
+                                   "outside --band: fitted jointly as a nuisance mode, not reported"))
+    # Real structures are not exactly sums of damped sinusoids; at high SNR the BIC keeps small terms that model
+    # that mismatch. They stay in the fit but are reported only above a stated share of the top energy.
+    energies = np.array([_energy(m.amplitude, m.decay_rate, duration) for m in modes])
+    top = max(energies[k] for k in range(len(modes)) if not is_nuisance[k])
+    for k, m in enumerate(modes):
+        if not is_nuisance[k] and energies[k] < min_relative_energy * top:
+            is_nuisance[k] = True
+            dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
+                                       f"energy below {min_relative_energy:g} of the strongest mode: fitted, "
+                                       f"not reported"))
+    reported = [m for k, m in enumerate(modes) if not is_nuisance[k]]
+    reported.sort(key=lambda m: m.frequency)
+    criterion = (
+        f"pencil start: {criterion}; " + ("modes kept by BIC (N ln RSS + 4 ln N per mode)" if n_modes is None
+                                          else f"{n_modes} modes given")
+    )
+    return reported, dropped, residual_std, noise_std, offset, criterion, warnings, {"iterations": iterations}
+
+
+# --------------------------------------------------------------------------------------------- single mode
+def _run_single(method, y, dt, frequency, noise_std, band):
+    if method == "logdec-paper":
+        return logdec_paper(y, dt, frequency)
+    if method == "logdec":
+        return logdec_n_periods(y, dt, frequency, noise_std)
+    if method == "logdec-regression":
+        return logdec_regression(y, dt, frequency, noise_std)
+    if method == "hilbert":
+        return hilbert_envelope(y, dt, frequency, noise_std)
+    return half_power(y, dt, frequency, band=None if band is None else band.band)
+
+
+def _single_mode(y_raw, dt, method, band, bootstrap, seed, assumptions):
+    """Run a single-mode estimator on the strongest mode, with a parametric bootstrap for its scatter."""
+    duration = y_raw.size * dt
+    # the modes present: matrix-pencil poles that are decaying, resonant and carry >= 1 % of the top energy
+    survey = matrix_pencil(y_raw, dt, max_lag=120, max_rows=4000)
+    white = survey.noise_std  # white-noise level of the raw record (median singular value)
+    if band is not None:
+        # the modes in the band are surveyed on the band-passed decay, where they are not drowned by others
+        survey = matrix_pencil(band.apply(y_raw), dt, max_lag=120, max_rows=4000, f_max=band.band[1])
+    keep, _, _ = _screen(survey.sigma, survey.omega, survey.amplitude, duration, dt, band)
+    survey_f, survey_z = modal_from_pole(survey.sigma[keep], survey.omega[keep])
+    energy = _energy(np.abs(survey.amplitude[keep]), survey.sigma[keep], duration)
+    if energy.size:
+        significant = energy >= 0.01 * energy.max()
+        survey_f, survey_z, energy = survey_f[significant], survey_z[significant], energy[significant]
+    if survey_f.size == 0:
+        raise InputError("no decaying mode stands above the noise; no decay to analyse")
+    strongest = int(np.argmax(energy))
+    f0 = float(survey_f[strongest])
+    if band is None and method != "logdec-paper":
+        # isolate the mode (half-way to its neighbours) and, alone or not, cut the wide-band noise that biases
+        # every peak upwards: at most a low-pass at 3 f0
+        others = np.delete(survey_f, strongest)
+        gap = float(np.min(np.abs(others - f0))) if others.size else np.inf
+        lo, hi = max(f0 - gap / 2, 0.0), min(f0 + gap / 2, 3.0 * f0)
+        if lo < 0.5 * f0:
+            lo = 0.0
+        try:
+            band = _Band((lo, hi), dt, y_raw.size)
+            assumptions.append(
+                f"{method}: mode at {f0:.4g} Hz isolated by a band-pass {lo:.4g}-{hi:.4g} Hz (half-way to the "
+                f"neighbouring modes, at most 3 f0); the first and last {band.skip} samples left out"
+            )
+        except InputError:
+            assumptions.append(f"{method}: other modes present and too close to isolate; raw trace used")
+            band = None
+
+    def process(y):
+        z = y if band is None else band.apply(y)
+        noise = white if band is None else white / band.white_factor
+        return _run_single(method, z, dt, f0, noise, band), z
+
+    estimate, _ = process(y_raw)
+    shift = 0.0 if band is None else band.skip * dt
+    # bootstrap: the estimate as truth, white noise at the measured level, same processing
+    rng = np.random.default_rng(seed)
+    t = np.arange(y_raw.size) * dt
+    omega = 2 * np.pi * estimate.frequency
+    sigma = estimate.damping_ratio * omega / np.sqrt(max(1 - estimate.damping_ratio**2, 1e-12))
+    gain = 1.0 if band is None else float(band.gain(estimate.frequency))
+    amplitude = estimate.amplitude * np.exp(sigma * shift) / gain
+    phase = estimate.phase if np.isfinite(estimate.phase) else 0.0
+    clean = amplitude * np.exp(-sigma * t) * np.cos(omega * t + phase)
+    replicates = []
+    for _ in range(bootstrap):
+        try:
+            replicates.append(process(clean + white * rng.standard_normal(t.size))[0])
+        except InputError:
+            continue
+    if len(replicates) >= max(3, bootstrap // 2):
+        f_std = float(np.std([r.frequency for r in replicates], ddof=1))
+        z_std = float(np.std([r.damping_ratio for r in replicates], ddof=1))
+        a_std = float(np.std([r.amplitude for r in replicates], ddof=1))
+    else:
+        f_std = z_std = a_std = float("nan")
+    mode = IdentifiedMode(
+        frequency=estimate.frequency,
+        damping_ratio=estimate.damping_ratio,
+        frequency_std=f_std,
+        damping_ratio_std=z_std,
+        amplitude=float(amplitude),
+        phase=float(phase),
+        amplitude_std=a_std,
+        uncertainty=f"bootstrap({len(replicates)})",
+    )
+    dropped = [
+        DroppedMode(float(f), float(z), float("nan"), f"{method} is a single-mode estimator: not analysed")
+        for k, (f, z) in enumerate(zip(survey_f, survey_z, strict=True))
+        if k != strongest
+    ]
+    residual = y_raw - clean
+    return [mode], dropped, float(np.std(residual)), white, list(estimate.warnings), estimate.details, duration
+
+
+# --------------------------------------------------------------------------------------------- entry point
+def identify(
+    data,
+    dt: float | None = None,
+    method: str = "auto",
+    band: tuple[float, float] | None = None,
+    modes: int | None = None,
+    quantity: str | None = None,
+    detrend: str = "constant",
+    trim: bool = True,
+    bootstrap: int = 40,
+    seed: int = 0,
+    min_relative_energy: float = 1e-4,
+) -> IdentificationResult:
+    """Identify frequency and damping of the modes in a free-decay record.
+
+    Parameters
+    ----------
+    data : Record or array
+        A :class:`~.record.Record` (from :func:`~.readers.read_record` or :mod:`.synthetic`) or raw samples
+        (then ``dt`` is required; the samples are treated as a response with no force channel).
+    method : str
+        ``auto`` (= ``nls``), ``nls``, ``pencil``, ``logdec`` (n periods), ``logdec-paper`` (single period,
+        the paper's Eq. 13-14), ``logdec-regression``, ``hilbert`` or ``half-power``.
+    band : (lo, hi), optional
+        Frequency band in Hz: only modes in it are reported (see the module text).
+    modes : int, optional
+        Number of modes to fit instead of the automatic order.
+    quantity : str, optional
+        What raw samples measure (``acceleration``, ``velocity``, ``displacement``).
+    bootstrap : int
+        Replicates for the uncertainty of the single-mode estimators (0: none).
+    min_relative_energy : float
+        Modes whose decay energy ``A^2 / 4 sigma`` is below this share of the strongest are fitted but listed
+        in ``dropped`` rather than reported (model-mismatch terms of real structures).
+
+    Examples
+    --------
+    >>> from flexdyn.identify import synthetic
+    >>> record = synthetic.free_decay(39.4, 0.0088, fs=5000, duration=2.0, noise=0.01, seed=1)
+    >>> result = identify(record)
+    >>> mode = result.modes[0]
+    >>> round(mode.frequency, 1), abs(mode.damping_ratio - 0.0088) < 4 * mode.damping_ratio_std
+    (39.4, True)
+    """
+    # Every matrix here is small or tall and thin: BLAS threads do not speed it up, and on a busy machine they
+    # contend and make it several times slower (a 251 x 251 eigh: 0.9 s threaded on a loaded 2-core machine, 17 ms
+    # on one thread).
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed,
+                         min_relative_energy)
+
+
+def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed, min_relative_energy):
+    if method not in METHODS:
+        raise InputError(f"--method {method!r}: must be one of {', '.join(METHODS)}")
+    if modes is not None and modes < 1:
+        raise InputError(f"--modes {modes}: must be >= 1")
+    if isinstance(data, Record):
+        record = data
+    else:
+        if dt is None:
+            raise InputError("identify: raw samples need dt (the sample interval in s)")
+        from .readers import check_record
+
+        record = check_record(Record(signal=np.asarray(data, dtype=float), dt=float(dt),
+                                     quantity=quantity or "acceleration"))
+    method_used = "nls" if method == "auto" else method
+    # Model fits use every sample after the onset (noise-only samples cost time, not accuracy); the
+    # peak- and envelope-based estimators need the record cut at the noise floor.
+    cut = trim and method_used in SINGLE_MODE and method_used != "half-power"
+    prepared = prepare(record, detrend=detrend, trim=cut)
+    y = prepared.segment
+    dt = prepared.dt
+    assumptions = [
+        *record.assumptions,
+        *prepared.assumptions,
+        "model: viscously damped modes, x = sum A exp(-zeta omega_n t) cos(omega_d t + phi), white noise",
+        "frequency: damped natural frequency f_d; natural_frequency = f_d / sqrt(1 - zeta^2)",
+    ]
+    warnings = list(prepared.warnings)
+    band_filter = None
+    if band is not None:
+        band_filter = _Band(band, dt, y.size)
+        assumptions.append(
+            f"band {band_filter.band[0]:g}-{band_filter.band[1]:g} Hz: zero-phase Butterworth band-pass, "
+            f"{band_filter.skip} samples left out at each end"
+        )
+    details = {}
+    if method_used in SINGLE_MODE:
+        modes_found, dropped, residual_std, noise_std, more, details, _ = _single_mode(
+            y, dt, method_used, band_filter, bootstrap, seed, assumptions
+        )
+        warnings.extend(more)
+        offset = prepared.offset
+        criterion = "single mode: the strongest spectral peak" + (" in the band" if band_filter else "")
+        fit_start, fit_stop = prepared.time_origin, prepared.time_origin + y.size * dt
+    else:
+        fit_dt = dt
+        if band_filter is not None:
+            # filtered, then decimated: the band-limited decay needs only 2.5 samples per period of HI
+            analysed = band_filter.apply(y, decimate=True)
+            shift, white_factor = band_filter.skip * dt, band_filter.decimated_white_factor
+            fit_dt = dt * band_filter.stride
+            if band_filter.stride > 1:
+                assumptions.append(f"band-passed decay decimated by {band_filter.stride} for the fit")
+        else:
+            analysed, shift, white_factor = y, 0.0, 1.0
+        modes_found, dropped, residual_std, noise_std, fit_offset, criterion, more, details = _multi_mode(
+            analysed, fit_dt, method_used, band_filter, modes, shift, white_factor, min_relative_energy
+        )
+        warnings.extend(more)
+        offset = prepared.offset + fit_offset
+        fit_start = prepared.time_origin + shift
+        fit_stop = fit_start + analysed.size * fit_dt
+    if method_used not in SINGLE_MODE and all(not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes_found):
+        listing = ", ".join(f"{m.frequency:.4g} Hz zeta {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g}"
+                            for m in modes_found)
+        raise InputError(f"{record.name}: no decay: the damping is not distinguishable from zero ({listing})")
+    if record.duration * min(m.frequency for m in modes_found) < 3:
+        warnings.append("record shorter than 3 periods of the lowest mode: its estimate is poorly conditioned")
+    return IdentificationResult(
+        modes=tuple(modes_found),
+        method=method_used,
+        residual_std=residual_std,
+        assumptions=tuple(assumptions),
+        record=record,
+        dropped=tuple(dropped),
+        warnings=tuple(warnings),
+        time_origin=prepared.time_origin,
+        quantity=record.quantity,
+        offset=offset,
+        noise_std=float(noise_std),
+        fit_start=fit_start,
+        fit_stop=fit_stop,
+        criterion=criterion,
+        details=dict(details),
+    )

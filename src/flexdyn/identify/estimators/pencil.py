@@ -1,0 +1,137 @@
+"""Matrix pencil (Hua & Sarkar 1990, SVD / total-least-squares variant).
+
+The samples of a sum of ``M`` complex exponentials make a Hankel matrix of rank ``M``; its right singular
+vectors of the signal subspace, shifted by one sample, are related by a matrix whose eigenvalues are the poles
+``z = exp(s dt)``. A real mode is a conjugate pair, so ``K`` modes need rank ``2 K`` (plus one for an offset).
+
+Model order: singular values are compared with the largest one white noise alone would give (the
+Marchenko-Pastur edge ``s (sqrt(rows) + sqrt(cols))``), with the noise ``s`` read from the median singular value;
+components above 1.5 times that edge are signal. That is the stated criterion; pass ``order`` to override it.
+
+Long records are handled by using at most ``max_rows`` Hankel rows and, when the content allows, a sampling
+stride (keeping ``fs/stride`` above 2.2 times the highest frequency of interest): sub-sampling a sum of
+exponentials is still a sum of the same exponentials, only the noise folds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["PencilResult", "matrix_pencil"]
+
+
+@dataclass(frozen=True)
+class PencilResult:
+    """Poles of the modes found (positive frequency only) and what the order decision was based on."""
+
+    sigma: np.ndarray  # decay rates, 1/s
+    omega: np.ndarray  # damped angular frequencies, rad/s
+    amplitude: np.ndarray  # complex amplitudes C with x = Re(C exp(s t)) (two-sided sum folded)
+    singular_values: np.ndarray
+    order: int  # rank used (complex components)
+    noise_std: float  # noise estimate from the median singular value
+    stride: int
+    criterion: str
+
+
+def _marchenko_pastur_noise(singular_values: np.ndarray, rows: int, cols: int) -> float:
+    # For a rows x cols white-noise matrix with rows >> cols the singular values cluster near s sqrt(rows);
+    # the median is a robust estimate as long as fewer than half the components are signal.
+    median = float(np.median(singular_values))
+    return median / np.sqrt(max(rows, 1))
+
+
+def matrix_pencil(
+    x: np.ndarray,
+    dt: float,
+    order: int | None = None,
+    max_lag: int = 250,
+    max_rows: int = 8000,
+    f_max: float | None = None,
+    threshold: float = 1.5,
+) -> PencilResult:
+    """Poles of a sum of damped sinusoids by the matrix pencil.
+
+    Parameters
+    ----------
+    x : array
+        Samples of the free decay (offset removed or not: a zero-frequency pole absorbs it).
+    dt : float
+        Sample interval, s.
+    order : int, optional
+        Rank (number of complex exponentials, ``2 x modes``, ``+1`` for an offset). Automatic when omitted.
+    max_lag : int
+        Pencil parameter ``L`` is ``min(rows / 3, max_lag)``.
+    max_rows : int
+        At most this many samples (after the stride) enter the Hankel matrix.
+    f_max : float, optional
+        Highest frequency of interest, Hz; allows a sampling stride for long records.
+    threshold : float
+        Factor on the white-noise singular value edge for the automatic order.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(2000) / 1000.0
+    >>> x = np.exp(-2 * t) * np.cos(2 * np.pi * 50 * t)
+    >>> result = matrix_pencil(x, 1e-3, order=2)
+    >>> [round(float(v), 6) for v in (result.omega[0] / (2 * np.pi), result.sigma[0])]
+    [50.0, 2.0]
+    """
+    x = np.asarray(x, dtype=float)
+    stride = 1
+    if f_max is not None and f_max > 0:
+        stride = max(1, int(np.floor(1.0 / (2.2 * f_max * dt))))
+    # Use enough of the record: stride so that max_rows samples span it, within the alias limit.
+    stride = min(stride, max(1, int(np.ceil(x.size / max_rows))))
+    y = x[::stride][:max_rows]
+    dts = dt * stride
+    n = y.size
+    lag = int(min(max_lag, max(2, n // 3)))
+    hankel = np.lib.stride_tricks.sliding_window_view(y, lag + 1)
+    # Right singular vectors and singular values from the Gram matrix (one matrix product, much cheaper than a
+    # QR of the tall Hankel matrix); squaring the condition number costs nothing that matters here, the signal
+    # components stand far above the noise ones and double precision holds both.
+    gram = hankel.T @ hankel
+    eigenvalues, eigenvectors = np.linalg.eigh(gram)
+    order_desc = np.argsort(eigenvalues)[::-1]
+    singular_values = np.sqrt(np.clip(eigenvalues[order_desc], 0.0, None))
+    vt = eigenvectors[:, order_desc].T
+    rows, cols = hankel.shape
+    noise_std = _marchenko_pastur_noise(singular_values, rows, cols)
+    if order is None:
+        edge = noise_std * (np.sqrt(rows) + np.sqrt(cols))
+        order = int(np.sum(singular_values > threshold * edge))
+        criterion = (
+            f"singular values above {threshold} x the white-noise edge s(sqrt(rows)+sqrt(cols)), "
+            f"s from the median singular value: rank {order}"
+        )
+    else:
+        criterion = f"rank {order} given"
+    order = int(min(max(order, 0), cols - 1))
+    if order == 0:
+        empty = np.array([])
+        return PencilResult(empty, empty, empty.astype(complex), singular_values, 0, noise_std, stride, criterion)
+    v = vt[:order].conj().T
+    z = np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:])
+    z = z[np.abs(z) > 0]
+    s = np.log(z) / dts
+    # Complex amplitudes by linear least squares on the samples the pencil used.
+    t = np.arange(n) * dts
+    with np.errstate(over="ignore", invalid="ignore"):
+        vander = np.exp(np.outer(t, s))
+    vander[:, ~np.all(np.isfinite(vander), axis=0)] = 0.0
+    coefficients, *_ = np.linalg.lstsq(vander, y.astype(complex), rcond=None)
+    keep = s.imag > 0
+    return PencilResult(
+        sigma=-s.real[keep],
+        omega=s.imag[keep],
+        amplitude=2.0 * coefficients[keep],
+        singular_values=singular_values,
+        order=order,
+        noise_std=float(noise_std),
+        stride=stride,
+        criterion=criterion,
+    )

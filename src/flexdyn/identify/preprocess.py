@@ -1,0 +1,232 @@
+"""From a raw record to the free-decay segment: onset, offset and trend, end at the noise floor, force checks.
+
+Onset. With a force channel the free decay starts when the (last) force pulse has ended: the first sample after
+its peak where ``|F|`` falls below 2 % of the peak. Without one, the excitation is located from the signal: a
+force pulse makes the response jump (acceleration) or kink, so the free decay starts two samples after the last
+jump (a sample-to-sample step above half the largest and above twice any step of the later oscillation)
+within half a dominant period of the largest ``|x|``; without such a jump, at the largest ``|x|``.
+
+Offset and trend. Estimated from the pre-trigger samples when there are at least 64, else from the last 20 %
+of the record (many cycles average a decaying oscillation out); ``detrend="linear"`` fits a line through both
+ends. The model fits keep a constant term as well, so a small residual offset does no harm.
+
+End. The windowed RMS (windows of two periods of the dominant frequency, at least 32 samples) is compared with
+the noise floor (its 5th percentile); the useful record ends one window after the last window above twice the
+floor, when that removes at least 10 % of the record.
+
+Force channel. Overload: the force trace is clipped (flat top). Double hit: a second force peak above 10 % of
+the first after the force had dropped below 2 % in between; the free decay is then taken from after the last
+hit, and a warning says so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from .estimators._common import dominant_frequency
+from .readers import detect_clipping
+from .record import Record
+
+__all__ = ["ForceCheck", "Prepared", "check_force", "find_end", "find_onset", "prepare"]
+
+MIN_DECAY_SAMPLES = 32
+
+
+@dataclass(frozen=True)
+class ForceCheck:
+    impact_index: int  # sample of the (first) force peak
+    pulse_end_index: int  # first sample after the last pulse
+    peak_force: float
+    hits: int
+    overload: str | None
+    warnings: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """The free-decay segment ``signal[onset:end] - offset`` and how it was found."""
+
+    segment: np.ndarray
+    dt: float
+    onset: int
+    end: int
+    offset: float
+    noise_rms: float
+    time_origin: float  # record time of segment[0], s
+    force: ForceCheck | None = None
+    warnings: tuple[str, ...] = ()
+    assumptions: tuple[str, ...] = field(default_factory=tuple)
+
+
+def check_force(force: np.ndarray, dt: float, source: str = "force") -> ForceCheck:
+    """Impact instant, end of the pulse, overload and double hits from a hammer (or actuator) force channel."""
+    force = np.asarray(force, dtype=float)
+    baseline = float(np.median(force))
+    f = force - baseline
+    peak_index = int(np.argmax(np.abs(f)))
+    peak = float(abs(f[peak_index]))
+    if peak == 0:
+        raise InputError(f"{source}: the force channel is zero everywhere; no impact to start the decay from")
+    low = np.abs(f) < 0.02 * peak
+    warnings = []
+    hits = 1
+    last_peak = peak_index
+    position = peak_index
+    while True:
+        after = np.nonzero(low[position:])[0]
+        if after.size == 0:
+            pulse_end = f.size
+            break
+        pulse_end = position + int(after[0])
+        rest = np.abs(f[pulse_end:])
+        above = np.nonzero(rest > 0.10 * peak)[0]
+        if above.size == 0:
+            break
+        # a second hit: find its peak and continue from there
+        start = pulse_end + int(above[0])
+        stop = start + int(np.argmax(low[start:])) if np.any(low[start:]) else f.size
+        last_peak = start + int(np.argmax(np.abs(f[start:stop])))
+        hits += 1
+        warnings.append(
+            f"{source}: double hit: force peak {abs(f[last_peak]):.3g} ({abs(f[last_peak]) / peak:.0%} of the "
+            f"first) at t = {last_peak * dt:.6g} s; the free decay is taken from after the last hit"
+        )
+        position = last_peak
+    overload = detect_clipping(f)
+    if overload:
+        warnings.append(f"{source}: force channel overload (clipped): {overload}")
+    return ForceCheck(
+        impact_index=peak_index,
+        pulse_end_index=int(min(pulse_end, f.size)),
+        peak_force=peak,
+        hits=hits,
+        overload=overload,
+        warnings=tuple(warnings),
+    )
+
+
+def find_onset(x: np.ndarray, force_check: ForceCheck | None = None, dt: float | None = None) -> int:
+    """Index of the first sample of the free decay (see the module text)."""
+    if force_check is not None:
+        return force_check.pulse_end_index
+    x = np.asarray(x, dtype=float)
+    peak = int(np.argmax(np.abs(x - np.median(x))))
+    if dt is None or x.size < 8:
+        return peak
+    level = np.abs(x - np.median(x))
+    start = int(np.argmax(level > 0.1 * level[peak]))
+    half_period = int(0.5 / (dominant_frequency(x[peak:], dt) * dt)) if x.size - peak > 8 else 1
+    stop = min(x.size - 1, peak + max(half_period, 2))
+    steps = np.abs(np.diff(x[start : stop + 1]))
+    later = np.abs(np.diff(x[stop:]))
+    if steps.size == 0 or later.size == 0:
+        return peak
+    # a jump is a step both near the largest and well above anything the free oscillation does later
+    large = np.nonzero((steps > 0.5 * steps.max()) & (steps > 2.0 * later.max()))[0]
+    if large.size == 0:
+        return peak
+    onset = start + int(large[-1]) + 2
+    return int(min(max(onset, peak), x.size - 1))
+
+
+def _windowed_rms(x: np.ndarray, window: int) -> np.ndarray:
+    count = x.size // window
+    return np.sqrt(np.mean(x[: count * window].reshape(count, window) ** 2, axis=1))
+
+
+def find_end(x: np.ndarray, dt: float, frequency: float | None = None) -> tuple[int, float]:
+    """(end index, noise-floor RMS) of the decay in ``x`` (offset removed); see the module text."""
+    frequency = dominant_frequency(x, dt) if frequency is None else frequency
+    window = int(max(32, 2.0 / (max(frequency, 1e-12) * dt)))
+    window = min(window, max(8, x.size // 8))
+    rms = _windowed_rms(x, window)
+    if rms.size < 4:
+        return x.size, float(np.std(x[-window:]))
+    floor = float(np.percentile(rms, 5))
+    above = np.nonzero(rms > 2.0 * floor)[0]
+    end = x.size if above.size == 0 else int(min(x.size, (above[-1] + 2) * window))
+    if end > 0.9 * x.size:
+        end = x.size
+    return end, floor
+
+
+def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Prepared:
+    """Find the free decay in ``record`` and remove offset (and trend); raise for records with no usable decay."""
+    x = np.asarray(record.signal, dtype=float)
+    dt = record.dt
+    warnings: list[str] = []
+    assumptions: list[str] = []
+    force_check = None
+    if record.force is not None:
+        force_check = check_force(record.force, dt, source=f"{record.source} force")
+        warnings.extend(force_check.warnings)
+        assumptions.append("onset: end of the force pulse (force below 2 % of its peak)")
+    else:
+        assumptions.append("onset: the largest |x| (no force channel)")
+    onset = find_onset(x, force_check, dt)
+    if x.size - onset < MIN_DECAY_SAMPLES:
+        raise InputError(
+            f"{record.name}: record too short: {x.size - onset} samples after the onset (sample {onset}), "
+            f"need at least {MIN_DECAY_SAMPLES}"
+        )
+    # pre-trigger: before the force rises, or (no force) before the signal first exceeds 10 % of its peak
+    if force_check is not None:
+        rising = np.nonzero(np.abs(record.force - np.median(record.force)) > 0.02 * force_check.peak_force)[0]
+        pre_end = int(rising[0]) if rising.size else 0
+    else:
+        level = np.abs(x - np.median(x))
+        pre_end = int(np.argmax(level > 0.1 * level.max()))
+    pre = x[: max(0, pre_end - 1)]
+    tail = x[onset + int(0.8 * (x.size - onset)) :]
+    if detrend not in ("constant", "linear", "none"):
+        raise InputError(f"detrend {detrend!r}: must be constant, linear or none")
+    t = np.arange(x.size) * dt
+    if detrend == "none":
+        trend = np.zeros_like(x)
+    elif detrend == "linear" and pre.size >= 64:
+        points = np.concatenate([np.arange(pre.size), np.arange(x.size - tail.size, x.size)])
+        slope, intercept = np.polyfit(t[points], x[points], 1)
+        trend = intercept + slope * t
+        assumptions.append("trend: line through the pre-trigger samples and the last 20 % of the record")
+    elif pre.size >= 64:
+        trend = np.full_like(x, float(np.mean(pre)))
+        assumptions.append(f"offset: mean of the {pre.size} pre-trigger samples")
+    else:
+        trend = np.full_like(x, float(np.mean(tail)))
+        assumptions.append("offset: mean of the last 20 % of the record")
+    y = x - trend
+    decay = y[onset:]
+    frequency = dominant_frequency(decay, dt)
+    end = decay.size
+    noise_rms = float(np.std(pre - trend[: pre.size])) if pre.size >= 64 else float("nan")
+    if trim:
+        end, floor = find_end(decay, dt, frequency)
+        if not np.isfinite(noise_rms):
+            noise_rms = floor
+        if end < decay.size:
+            assumptions.append(
+                f"useful record ends at t = {(onset + end) * dt + record.t0:.6g} s (windowed RMS below twice the "
+                f"noise floor {floor:.3g})"
+            )
+    if end < MIN_DECAY_SAMPLES:
+        raise InputError(
+            f"{record.name}: record too short: the decay reaches the noise floor after {end} samples, "
+            f"need at least {MIN_DECAY_SAMPLES}"
+        )
+    if np.all(decay[:end] == 0):
+        raise InputError(f"{record.name}: no decay: the signal is constant after the onset")
+    return Prepared(
+        segment=decay[:end].copy(),
+        dt=dt,
+        onset=onset,
+        end=onset + end,
+        offset=float(np.mean(trend[onset : onset + end])),
+        noise_rms=noise_rms,
+        time_origin=record.t0 + onset * dt,
+        force=force_check,
+        warnings=tuple(warnings),
+        assumptions=tuple(assumptions),
+    )

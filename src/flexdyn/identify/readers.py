@@ -1,0 +1,491 @@
+"""Read free-decay records from CSV, NPY, UFF type 58 (ASCII and binary, via pyuff) and WAV files.
+
+Every reader returns a :class:`~.record.Record` after the same checks: uniform sampling, finite samples, no
+clipping, enough samples. A file that breaks one raises :class:`flexdyn.errors.InputError` naming the file, the
+value and the rule (the command line exits with status 2): never a silently wrong answer.
+
+Channel roles. A time column is recognised by its name (``t``, ``time``), its unit (a time) or, for unnamed
+arrays, by being strictly increasing. A force channel by its name (``force``, ``hammer``, ``F``), its unit (N),
+its UFF data type (13, excitation force) or, unnamed, by being an impulse (99 % of its energy in 2 % of the
+record). The response is ``channel`` when given, else the last remaining column; the reader's choices are
+stated in ``Record.assumptions``.
+
+Examples
+--------
+>>> import numpy as np, pathlib, tempfile
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "decay.csv"
+>>> t = np.arange(2000) / 1000.0
+>>> rows = "\\n".join(f"{a:.6f},{b:.9f}" for a, b in zip(t, np.exp(-2 * t) * np.cos(2 * np.pi * 40 * t)))
+>>> _ = path.write_text("time [s],acc [m/s^2]\\n" + rows)
+>>> record = read_record(path)
+>>> record.quantity, record.unit, record.fs
+('acceleration', 'm/s^2', 1000.0)
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..units import registry, to_si
+from .record import QUANTITIES, Record
+
+__all__ = ["check_record", "detect_clipping", "read_record"]
+
+MIN_SAMPLES = 64
+
+_TIME_NAMES = {"t", "time", "zeit", "time_s", "seconds"}
+_FORCE_NAMES = ("force", "hammer", "excitation", "load")
+_QUANTITY_WORDS = {
+    "acceleration": ("acc", "accel", "acceleration", "a"),
+    "velocity": ("vel", "velocity", "v", "speed", "vibrometer"),
+    "displacement": ("disp", "displacement", "x", "y", "position", "d"),
+}
+_UFF_QUANTITY = {8: "displacement", 11: "velocity", 12: "acceleration"}
+_UFF_FORCE = {9, 13}
+
+
+# ---------------------------------------------------------------------------------------------- checks
+def detect_clipping(x: np.ndarray, full_scale: float | None = None) -> str | None:
+    """Describe clipping if the samples show it, else ``None``.
+
+    A clipped trace sits for several samples at its extreme and is entered steeply, unlike a natural peak, whose
+    neighbours differ from it by little (even after quantization). Criterion: a run of >= 3 samples at the
+    global maximum (or minimum) with the samples just outside the run more than 2 % of the extreme below it;
+    or, with ``full_scale`` (integer WAV), >= 2 consecutive samples at full scale.
+    """
+    x = np.asarray(x, dtype=float)
+    for sign in (1.0, -1.0):
+        y = sign * x
+        extreme = float(np.max(y))
+        if extreme <= 0:
+            continue
+        at = y == extreme
+        if full_scale is not None and extreme >= full_scale and np.any(at[1:] & at[:-1]):
+            return f"{int(at.sum())} samples at the converter's full scale {sign * full_scale:g}"
+        edges = np.diff(np.concatenate([[0], at.astype(np.int8), [0]]))
+        starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
+        for start, end in zip(starts, ends, strict=True):
+            if end - start < 3:
+                continue
+            before = y[start - 1] if start > 0 else -np.inf
+            after = y[end] if end < y.size else -np.inf
+            if max(before, after) < extreme - 0.02 * abs(extreme):
+                return (
+                    f"{end - start} consecutive samples flat at {sign * extreme:.6g} from sample {start}, "
+                    f"entered with a step of {extreme - max(before, after):.3g}"
+                )
+    return None
+
+
+def check_record(record: Record) -> Record:
+    """Raise :class:`InputError` for NaN/inf, too few samples, clipping or a bad sample interval."""
+    name = record.name
+    x = record.signal
+    if x.ndim != 1:
+        raise InputError(f"{name}: the signal must be one-dimensional, got shape {x.shape}")
+    bad = ~np.isfinite(x)
+    if bad.any():
+        first = int(np.argmax(bad))
+        raise InputError(
+            f"{name}: {int(bad.sum())} samples are NaN or infinite (first at sample {first}, "
+            f"t = {record.t0 + first * record.dt:.6g} s); samples must be finite"
+        )
+    if x.size < MIN_SAMPLES:
+        raise InputError(f"{name}: record too short: {x.size} samples, need at least {MIN_SAMPLES}")
+    if not (np.isfinite(record.dt) and record.dt > 0):
+        raise InputError(f"{name}: sample interval dt = {record.dt!r} s, must be > 0")
+    if record.quantity not in QUANTITIES:
+        raise InputError(f"{name}: quantity {record.quantity!r}, must be one of {', '.join(QUANTITIES)}")
+    clipping = detect_clipping(x)
+    if clipping:
+        raise InputError(f"{name}: the signal is clipped (overload): {clipping}; re-measure with more range")
+    if record.force is not None and not np.all(np.isfinite(record.force)):
+        raise InputError(f"{name}: the force channel holds NaN or infinite samples")
+    return record
+
+
+def _check_time(time: np.ndarray, source: str) -> float:
+    if not np.all(np.isfinite(time)):
+        raise InputError(f"{source}: the time column holds NaN or infinite values")
+    step = np.diff(time)
+    if step.size == 0:
+        raise InputError(f"{source}: record too short: 1 sample, need at least {MIN_SAMPLES}")
+    if np.any(step <= 0):
+        k = int(np.argmax(step <= 0))
+        raise InputError(f"{source}: time is not increasing at sample {k + 1} (t = {time[k + 1]!r} s)")
+    dt = float((time[-1] - time[0]) / (time.size - 1))
+    worst = int(np.argmax(np.abs(step - dt)))
+    # 0.1 % of a step: far above float rounding of stored times, far below a genuine jitter or gap
+    if abs(step[worst] - dt) > 1e-3 * dt:
+        raise InputError(
+            f"{source}: non-uniform sampling: step {step[worst]:.6g} s at sample {worst + 1}, mean step "
+            f"{dt:.6g} s (tolerance 0.1 %); resample to a uniform grid first"
+        )
+    return dt
+
+
+# ---------------------------------------------------------------------------------------------- roles
+def _quantity_from_unit(unit: str) -> str | None:
+    if not unit:
+        return None
+    text = unit.strip().replace("^", "**")
+    if text.lower() in {"g", "g0", "gn"}:
+        return "acceleration"
+    try:
+        dims = registry().Quantity(1.0, text).dimensionality
+    except Exception:
+        return None
+    mapping = {
+        "[length] / [time] ** 2": "acceleration",
+        "[length] / [time]": "velocity",
+        "[length]": "displacement",
+        "[length] * [mass] / [time] ** 2": "force",
+        "[time]": "time",
+    }
+    return mapping.get(str(dims))
+
+
+def _quantity_from_name(name: str) -> str | None:
+    word = re.split(r"[\s_\-\[\(]+", name.strip().lower())[0] if name.strip() else ""
+    for quantity, words in _QUANTITY_WORDS.items():
+        if word in words:
+            return quantity
+    return None
+
+
+def _is_force_name(name: str) -> bool:
+    low = name.strip().lower()
+    return any(low.startswith(w) for w in _FORCE_NAMES) or low in {"f", "f_n"}
+
+
+def _looks_like_impulse(x: np.ndarray) -> bool:
+    energy = np.sort((x - np.median(x)) ** 2)[::-1]
+    total = energy.sum()
+    if total == 0:
+        return False
+    count = max(1, int(0.02 * x.size))
+    return bool(energy[:count].sum() > 0.99 * total)
+
+
+def _is_time_column(x: np.ndarray) -> bool:
+    step = np.diff(x)
+    return bool(x.size > 2 and np.all(np.isfinite(x)) and np.all(step > 0) and abs(x[0]) < 10 * np.mean(step) + 1e3)
+
+
+def _assemble(
+    source: str,
+    names: list[str],
+    units: list[str],
+    columns: list[np.ndarray],
+    dt: float | None,
+    channel: str | int | None,
+    quantity: str | None,
+    roles: dict[int, str] | None = None,
+    time_known: np.ndarray | None = None,
+    force_unit_hint: str = "",
+) -> Record:
+    """Pick time, force and response among the columns and build a checked Record."""
+    roles = dict(roles or {})
+    assumptions = []
+    count = len(columns)
+    for i in range(count):
+        if i in roles:
+            continue
+        role = _quantity_from_unit(units[i])
+        if names[i].strip().lower() in _TIME_NAMES or role == "time":
+            roles[i] = "time"
+        elif role == "force" or _is_force_name(names[i]):
+            roles[i] = "force"
+    time_index = [i for i, r in roles.items() if r == "time"]
+    time = time_known
+    if time is None and time_index:
+        time = columns[time_index[0]] * (to_si(f"1 {units[time_index[0]]}", "s") if units[time_index[0]] else 1.0)
+    if time is None and dt is None and count > 1 and _is_time_column(columns[0]):
+        roles[0] = "time"
+        time = columns[0]
+        assumptions.append(f"column '{names[0]}' taken as time (strictly increasing)")
+    if time is not None:
+        file_dt = _check_time(np.asarray(time, dtype=float), source)
+        if dt is not None and abs(file_dt - dt) > 1e-6 * dt:
+            raise InputError(
+                f"{source}: --fs {1 / dt:g} Hz disagrees with the file's time column ({1 / file_dt:.6g} Hz)"
+            )
+        dt = file_dt
+        t0 = float(time[0])
+    else:
+        t0 = 0.0
+    if dt is None:
+        raise InputError(f"{source}: no time column and no sampling rate; give --fs (e.g. --fs 25600)")
+    candidates = [i for i in range(count) if roles.get(i) not in ("time", "force")]
+    if channel is not None:
+        key = str(channel)
+        matches = [i for i in range(count) if names[i] == key]
+        if not matches and key.lstrip("-").isdigit() and -count <= int(key) < count:
+            matches = [int(key) % count]
+        if not matches:
+            listing = ", ".join(f"{i}:'{n}'" for i, n in enumerate(names))
+            raise InputError(f"{source}: no channel {key!r}; channels are {listing}")
+        response = matches[0]
+        if roles.get(response) == "time":
+            raise InputError(f"{source}: channel {key!r} is the time column")
+    else:
+        unnamed = [i for i in candidates if not names[i] or names[i].isdigit()]
+        # Unnamed arrays (NPY): an impulse-like column among several is the hammer force.
+        if len(candidates) > 1 and len(unnamed) == len(candidates):
+            for i in candidates[:-1]:
+                if _looks_like_impulse(columns[i]):
+                    roles[i] = "force"
+                    assumptions.append(f"channel {names[i]} taken as force (an impulse: 99 % energy in 2 %)")
+            candidates = [i for i in candidates if roles.get(i) != "force"]
+        if not candidates:
+            raise InputError(f"{source}: no response channel (only time/force columns)")
+        response = candidates[-1]
+        if len(candidates) > 1:
+            others = ", ".join(f"'{names[i]}'" for i in candidates[:-1])
+            assumptions.append(f"response channel '{names[response]}' (last column); others: {others}")
+    force_index = [i for i in range(count) if roles.get(i) == "force" and i != response]
+    force = np.asarray(columns[force_index[0]], dtype=float) if force_index else None
+    force_unit = (units[force_index[0]] if force_index else "") or force_unit_hint
+    if quantity is None:
+        quantity = _quantity_from_unit(units[response]) or _quantity_from_name(names[response])
+        if quantity in (None, "time", "force"):
+            if quantity in ("time", "force"):
+                raise InputError(f"{source}: channel '{names[response]}' is a {quantity}, not a response")
+            quantity = "acceleration"
+            assumptions.append("quantity not stated in the file: taken as acceleration (override with --quantity)")
+    record = Record(
+        signal=np.asarray(columns[response], dtype=float),
+        dt=float(dt),
+        quantity=quantity,
+        unit=units[response],
+        source=source,
+        channel=names[response] or str(response),
+        force=force,
+        force_unit=force_unit,
+        t0=t0,
+        assumptions=tuple(assumptions),
+    )
+    return check_record(record)
+
+
+# ---------------------------------------------------------------------------------------------- formats
+_HEADER_UNIT = re.compile(r"^\s*(.*?)\s*[\[\(]\s*(.*?)\s*[\]\)]\s*$")
+_FS_COMMENT = re.compile(r"(?:fs|sampling[ _]?rate|sample[ _]?rate)\s*[:=]\s*([^\s,;]+(?:\s*[a-zA-Z]+)?)", re.I)
+
+
+def _read_csv(path: Path, fs, channel, quantity) -> Record:
+    source = path.name
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError:
+        raise InputError(f"{source}: not a text file (CSV must be UTF-8 or ASCII)") from None
+    lines = text.splitlines()
+    comments = [ln for ln in lines if ln.lstrip().startswith("#")]
+    body = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    if not body:
+        raise InputError(f"{source}: no data rows")
+    if fs is None:
+        for comment in comments:
+            match = _FS_COMMENT.search(comment)
+            if match:
+                value = match.group(1)
+                fs = to_si(value if not value.replace(".", "").replace("e", "").isdigit() else float(value), "Hz",
+                           name=f"{source}: sampling rate in the header")
+                break
+    sample = "\n".join(body[:20])
+    try:
+        delimiter = csv.Sniffer().sniff(sample, delimiters=",;\t ").delimiter
+    except csv.Error:
+        delimiter = ","
+
+    def split(line):
+        parts = line.split() if delimiter == " " else next(csv.reader([line], delimiter=delimiter))
+        return [p.strip() for p in parts]
+
+    first = split(body[0])
+
+    def numeric(token):
+        try:
+            float(token)
+            return True
+        except ValueError:
+            return False
+
+    header = not all(numeric(tok) for tok in first if tok)
+    names, units = [], []
+    if header:
+        for token in first:
+            match = _HEADER_UNIT.match(token)
+            name, unit = (match.group(1), match.group(2)) if match else (token, "")
+            names.append(name)
+            units.append(unit)
+        data_lines = body[1:]
+    else:
+        data_lines = body
+    try:
+        table = np.loadtxt(io.StringIO("\n".join(data_lines)), delimiter=None if delimiter == " " else delimiter,
+                           ndmin=2)
+    except ValueError as error:
+        raise InputError(f"{source}: cannot read the numbers ({error})") from None
+    if not header:
+        names = [str(i) for i in range(table.shape[1])]
+        units = [""] * table.shape[1]
+    if len(names) != table.shape[1]:
+        raise InputError(f"{source}: header has {len(names)} columns, the data {table.shape[1]}")
+    dt = None if fs is None else 1.0 / float(fs)
+    return _assemble(source, names, units, [table[:, i] for i in range(table.shape[1])], dt, channel, quantity)
+
+
+def _read_npy(path: Path, fs, channel, quantity) -> Record:
+    source = path.name
+    try:
+        array = np.load(path, allow_pickle=False)
+    except (ValueError, OSError) as error:
+        raise InputError(f"{source}: not a NumPy array file ({error})") from None
+    if array.dtype.names:
+        names = list(array.dtype.names)
+        columns = [np.asarray(array[n], dtype=float).ravel() for n in names]
+        units = [""] * len(names)
+    else:
+        array = np.asarray(array, dtype=float)
+        if array.ndim == 1:
+            array = array[None, :]
+        if array.ndim != 2:
+            raise InputError(f"{source}: array of shape {array.shape}, expected 1-D or 2-D (channels x samples)")
+        if array.shape[0] > array.shape[1]:
+            array = array.T  # channels along the short axis
+        columns = list(array)
+        names = [str(i) for i in range(len(columns))]
+        units = [""] * len(columns)
+    dt = None if fs is None else 1.0 / float(fs)
+    return _assemble(source, names, units, columns, dt, channel, quantity)
+
+
+def _read_uff(path: Path, fs, channel, quantity) -> Record:
+    import pyuff
+
+    source = path.name
+    try:
+        uff = pyuff.UFF(str(path))
+        types = list(uff.get_set_types())
+    except Exception as error:  # pyuff raises bare Exceptions for malformed files
+        raise InputError(f"{source}: not a readable UFF file ({error})") from None
+    indices = [i for i, t in enumerate(types) if int(t) == 58]
+    if not indices:
+        raise InputError(f"{source}: no UFF type 58 (function at nodal DOF) data set; found types {types}")
+    sets = uff.read_sets(indices)
+    sets = [sets] if isinstance(sets, dict) else list(sets)
+    names, units, columns, roles, times = [], [], [], {}, []
+    for k, dataset in enumerate(sets):
+        func_type = int(dataset.get("func_type", 0))
+        label = str(dataset.get("id1", "")).strip()
+        if func_type not in (0, 1):
+            raise InputError(
+                f"{source}: UFF set {k} ('{label}') has function type {func_type}; need a time response (1)"
+            )
+        name = label if label and label != "NONE" else f"{dataset.get('rsp_node', k)}{dataset.get('rsp_dir', '')}"
+        names.append(name)
+        unit = str(dataset.get("ordinate_axis_units_lab", "")).strip()
+        units.append("" if unit == "NONE" else unit)
+        columns.append(np.real(np.asarray(dataset["data"])).astype(float))
+        spec = int(dataset.get("ordinate_spec_data_type", 0))
+        if spec in _UFF_FORCE:
+            roles[k] = "force"
+        times.append(np.asarray(dataset["x"], dtype=float))
+    lengths = {c.size for c in columns}
+    if len(lengths) != 1:
+        raise InputError(f"{source}: the UFF time series have different lengths {sorted(lengths)}")
+    if quantity is None and channel is None:
+        pass
+    record_time = times[0]
+    dt = None if fs is None else 1.0 / float(fs)
+    record = _assemble(source, names, units, columns, dt, channel, quantity, roles=roles, time_known=record_time)
+    if quantity is None and not record.unit:
+        index = names.index(record.channel) if record.channel in names else None
+        spec = int(sets[index].get("ordinate_spec_data_type", 0)) if index is not None else 0
+        if spec in _UFF_QUANTITY:
+            record = Record(**{**record.__dict__, "quantity": _UFF_QUANTITY[spec],
+                               "assumptions": tuple(a for a in record.assumptions if "quantity" not in a)})
+    return record
+
+
+def _read_wav(path: Path, fs, channel, quantity) -> Record:
+    from scipy.io import wavfile
+
+    source = path.name
+    try:
+        rate, data = wavfile.read(str(path))
+    except (ValueError, OSError) as error:
+        raise InputError(f"{source}: not a readable WAV file ({error})") from None
+    full_scale = None
+    if np.issubdtype(data.dtype, np.integer):
+        info = np.iinfo(data.dtype)
+        if data.dtype == np.uint8:
+            data = data.astype(float) - 128.0
+            full_scale = 127.0
+        else:
+            full_scale = float(info.max)
+        data = data.astype(float)
+    data = np.asarray(data, dtype=float)
+    if data.ndim == 1:
+        data = data[:, None]
+    for i in range(data.shape[1]):
+        if full_scale is not None:
+            clipped = detect_clipping(data[:, i], full_scale=full_scale)
+            if clipped:
+                raise InputError(f"{source}: channel {i} is clipped (overload): {clipped}")
+    if full_scale is not None:
+        data = data / full_scale
+    if fs is not None and abs(float(fs) - rate) > 1e-9 * rate:
+        raise InputError(f"{source}: --fs {fs:g} Hz disagrees with the WAV header ({rate} Hz)")
+    names = [str(i) for i in range(data.shape[1])]
+    record = _assemble(source, names, [""] * len(names), list(data.T), 1.0 / rate, channel, quantity)
+    if full_scale is None:
+        return record
+    note = "WAV: integer samples scaled to fractions of full scale"
+    return Record(**{**record.__dict__, "assumptions": (*record.assumptions, note)})
+
+
+_READERS = {".csv": _read_csv, ".txt": _read_csv, ".tsv": _read_csv, ".npy": _read_npy,
+            ".uff": _read_uff, ".unv": _read_uff, ".wav": _read_wav}
+
+
+def read_record(
+    path: str | os.PathLike,
+    channel: str | int | None = None,
+    fs: float | str | None = None,
+    quantity: str | None = None,
+) -> Record:
+    """Read one response channel (and the force channel, if any) from a measurement file.
+
+    Parameters
+    ----------
+    path : path
+        ``.csv``/``.txt``/``.tsv``, ``.npy``, ``.uff``/``.unv`` (type 58, ASCII or binary) or ``.wav``.
+    channel : str or int, optional
+        Response channel by name or column index; default the last non-time, non-force column.
+    fs : float or str, optional
+        Sampling rate (``25600`` or ``"25.6 kHz"``) when the file has no time column.
+    quantity : str, optional
+        ``acceleration``, ``velocity`` or ``displacement`` when the file does not say.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such file")
+    if quantity is not None and quantity not in QUANTITIES:
+        raise InputError(f"--quantity {quantity!r}: must be one of {', '.join(QUANTITIES)}")
+    if fs is not None:
+        fs = float(to_si(fs, "Hz", name="--fs"))
+        if fs <= 0:
+            raise InputError(f"--fs {fs:g} Hz: must be > 0")
+    reader = _READERS.get(path.suffix.lower())
+    if reader is None:
+        raise InputError(f"{path.name}: unknown file type {path.suffix!r}; use {', '.join(sorted(_READERS))}")
+    return reader(path, fs, channel, quantity)

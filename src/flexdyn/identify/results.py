@@ -1,0 +1,284 @@
+"""Result types of the identification: modes with uncertainties, per-record results, summaries over records."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import stats
+
+from ._relations import QUANTITY_ORDER, convert_amplitude, pole_from_modal
+from .model import evaluate
+from .record import Record
+
+__all__ = ["DroppedMode", "IdentificationResult", "IdentifiedMode", "ModeSummary", "summarize"]
+
+
+@dataclass(frozen=True)
+class IdentifiedMode:
+    """One mode of a free decay ``A exp(-sigma t) cos(2 pi f t + phi)``, ``t`` from the result's time origin.
+
+    ``frequency`` is the damped natural frequency in Hz (what a free decay oscillates at);
+    :attr:`natural_frequency` is the undamped one, ``f / sqrt(1 - zeta^2)`` (viscous model).
+    ``*_std`` are one standard deviation: the CRLB at the fitted noise for ``nls`` and ``pencil``
+    (``uncertainty == "crlb"``), a parametric bootstrap for the other estimators.
+    """
+
+    frequency: float
+    damping_ratio: float
+    frequency_std: float
+    damping_ratio_std: float
+    amplitude: float
+    phase: float
+    amplitude_std: float = float("nan")
+    uncertainty: str = "crlb"
+
+    @property
+    def natural_frequency(self) -> float:
+        return self.frequency / np.sqrt(1.0 - self.damping_ratio**2)
+
+    @property
+    def decay_rate(self) -> float:
+        """sigma = zeta omega_n, 1/s."""
+        return self.damping_ratio * 2.0 * np.pi * self.natural_frequency
+
+    @property
+    def loss_factor(self) -> float:
+        return 2.0 * self.damping_ratio
+
+    @property
+    def pole(self) -> complex:
+        sigma, omega = pole_from_modal(self.frequency, self.damping_ratio)
+        return complex(-float(sigma), float(omega))
+
+    def settling_time(self, fraction: float = 0.02) -> float:
+        """Time for the envelope to fall to ``fraction`` of its start, s."""
+        return float(np.log(1.0 / fraction) / self.decay_rate)
+
+    def to_dict(self) -> dict:
+        return {
+            "frequency": self.frequency,
+            "damping_ratio": self.damping_ratio,
+            "frequency_std": self.frequency_std,
+            "damping_ratio_std": self.damping_ratio_std,
+            "amplitude": self.amplitude,
+            "amplitude_std": self.amplitude_std,
+            "phase": self.phase,
+            "natural_frequency": self.natural_frequency,
+            "loss_factor": self.loss_factor,
+            "uncertainty": self.uncertainty,
+        }
+
+
+@dataclass(frozen=True)
+class DroppedMode:
+    """A candidate that was found and not reported, and why."""
+
+    frequency: float
+    damping_ratio: float
+    amplitude: float
+    reason: str
+
+    def to_dict(self) -> dict:
+        return {
+            "frequency": self.frequency,
+            "damping_ratio": self.damping_ratio,
+            "amplitude": self.amplitude,
+            "reason": self.reason,
+        }
+
+
+@dataclass(frozen=True)
+class IdentificationResult:
+    """Modes identified from one record, how, and with what assumptions.
+
+    ``time_origin`` is the record time (s) at which the modes' amplitudes and phases are given (the onset of the
+    free decay); ``quantity`` is what the amplitudes measure. ``fit_start``/``fit_stop`` bound the samples used.
+    """
+
+    modes: tuple[IdentifiedMode, ...]
+    method: str
+    residual_std: float
+    assumptions: tuple[str, ...]
+    record: Record | None
+    dropped: tuple[DroppedMode, ...] = ()
+    warnings: tuple[str, ...] = ()
+    time_origin: float = 0.0
+    quantity: str = "acceleration"
+    offset: float = 0.0
+    noise_std: float = float("nan")
+    fit_start: float = 0.0
+    fit_stop: float = float("nan")
+    criterion: str = ""
+    details: dict = field(default_factory=dict)
+
+    def model(self, t: np.ndarray, quantity: str | None = None) -> np.ndarray:
+        """The fitted free decay at record times ``t`` (without offset), optionally as another quantity.
+
+        Differentiation/integration is exact per mode (``s^k`` on each complex amplitude).
+        """
+        t = np.asarray(t, dtype=float)
+        modes = self.modes_as(quantity or self.quantity)
+        sigma = np.array([m.decay_rate for m in modes])
+        omega = np.array([2 * np.pi * m.frequency for m in modes])
+        a = np.array([m.amplitude * np.cos(m.phase) for m in modes])
+        b = np.array([-m.amplitude * np.sin(m.phase) for m in modes])
+        tau = t - self.time_origin
+        y = evaluate(np.clip(tau, 0, None), sigma, omega, a, b)
+        return np.where(tau >= 0, y, np.nan)
+
+    def modes_as(self, quantity: str) -> tuple[IdentifiedMode, ...]:
+        """The modes with amplitude and phase converted to ``displacement``, ``velocity`` or ``acceleration``."""
+        if quantity not in QUANTITY_ORDER:
+            raise ValueError(f"quantity {quantity!r}: must be one of {', '.join(QUANTITY_ORDER)}")
+        if quantity == self.quantity:
+            return self.modes
+        converted = []
+        for m in self.modes:
+            sigma, omega = pole_from_modal(m.frequency, m.damping_ratio)
+            c = convert_amplitude(m.amplitude * np.exp(1j * m.phase), sigma, omega, self.quantity, quantity)
+            ratio = abs(c) / m.amplitude if m.amplitude else 1.0
+            converted.append(
+                IdentifiedMode(
+                    frequency=m.frequency,
+                    damping_ratio=m.damping_ratio,
+                    frequency_std=m.frequency_std,
+                    damping_ratio_std=m.damping_ratio_std,
+                    amplitude=float(abs(c)),
+                    phase=float(np.angle(c)),
+                    amplitude_std=m.amplitude_std * ratio,
+                    uncertainty=m.uncertainty,
+                )
+            )
+        return tuple(converted)
+
+    def to_dict(self) -> dict:
+        return {
+            "source": self.record.name if self.record is not None else None,
+            "method": self.method,
+            "quantity": self.quantity,
+            "unit": self.record.unit if self.record is not None else "",
+            "time_origin": self.time_origin,
+            "fit_start": self.fit_start,
+            "fit_stop": self.fit_stop,
+            "residual_std": self.residual_std,
+            "noise_std": self.noise_std,
+            "modes": [m.to_dict() for m in self.modes],
+            "dropped": [d.to_dict() for d in self.dropped],
+            "criterion": self.criterion,
+            "assumptions": list(self.assumptions),
+            "warnings": list(self.warnings),
+        }
+
+    def plot(self, kind: str = "fit", ax=None):
+        """Figure of the record with the fitted model and residual (``fit``), ``envelope`` or ``spectrum``."""
+        from . import plots
+
+        return plots.plot_result(self, kind=kind, ax=ax)
+
+
+@dataclass(frozen=True)
+class ModeSummary:
+    """One mode across several records (repeated impacts): mean, scatter, confidence interval."""
+
+    frequency: float
+    frequency_std: float  # across records (sample standard deviation)
+    damping_ratio: float
+    damping_ratio_std: float
+    damping_ratio_ci: tuple[float, float]
+    frequency_ci: tuple[float, float]
+    records: int
+    values: tuple[tuple[float, float], ...]  # (frequency, damping ratio) per record
+    damping_ratio_crlb: float  # bound on the std of the mean from the per-record bounds
+    confidence: float = 0.95
+
+    @property
+    def scatter_over_bound(self) -> float:
+        """How far the record-to-record scatter of the mean exceeds the CRLB of the mean."""
+        if self.records < 2 or not self.damping_ratio_crlb > 0:
+            return float("nan")
+        return float(self.damping_ratio_std / np.sqrt(self.records) / self.damping_ratio_crlb)
+
+    def to_dict(self) -> dict:
+        return {
+            "frequency": self.frequency,
+            "frequency_std": self.frequency_std,
+            "frequency_ci": list(self.frequency_ci),
+            "damping_ratio": self.damping_ratio,
+            "damping_ratio_std": self.damping_ratio_std,
+            "damping_ratio_ci": list(self.damping_ratio_ci),
+            "damping_ratio_relative_std": self.damping_ratio_std / self.damping_ratio if self.damping_ratio else None,
+            "damping_ratio_crlb_of_mean": self.damping_ratio_crlb,
+            "scatter_over_bound": self.scatter_over_bound,
+            "records": self.records,
+            "confidence": self.confidence,
+            "values": [list(v) for v in self.values],
+        }
+
+
+def _interval(values: np.ndarray, bound_std: float, confidence: float) -> tuple[float, float, float]:
+    """(mean, std, half-width): Student t across records, or the CRLB for a single record."""
+    mean = float(np.mean(values))
+    if values.size >= 2:
+        std = float(np.std(values, ddof=1))
+        half = float(stats.t.ppf(0.5 + confidence / 2, values.size - 1) * std / np.sqrt(values.size))
+    else:
+        std = float("nan")
+        half = float(stats.norm.ppf(0.5 + confidence / 2) * bound_std)
+    return mean, std, half
+
+
+def summarize(results, confidence: float = 0.95, tolerance: float = 0.005) -> tuple[ModeSummary, ...]:
+    """Match modes across records and summarize each (mean, std, t-interval).
+
+    Modes are matched to those of the record with the most modes by nearest frequency, within ``tolerance``
+    (relative) and within half the distance to the neighbouring mode, so a close pair stays two modes. A mode
+    found in fewer than half the records is left out of the summary.
+    """
+    results = list(results)
+    if not results:
+        return ()
+    reference = max(results, key=lambda r: len(r.modes))
+    ref_f = np.array([m.frequency for m in reference.modes])
+    if ref_f.size == 0:
+        return ()
+    gaps = np.full(ref_f.size, np.inf)
+    if ref_f.size > 1:
+        order = np.argsort(ref_f)
+        d = np.diff(ref_f[order])
+        g = np.minimum(np.concatenate([[np.inf], d]), np.concatenate([d, [np.inf]]))
+        gaps[order] = g
+    summaries = []
+    for k, f0 in enumerate(ref_f):
+        limit = min(tolerance * f0, 0.5 * gaps[k])
+        matched = []
+        for result in results:
+            if not result.modes:
+                continue
+            freqs = np.array([m.frequency for m in result.modes])
+            j = int(np.argmin(np.abs(freqs - f0)))
+            if abs(freqs[j] - f0) <= limit:
+                matched.append(result.modes[j])
+        if len(matched) < max(1, int(np.ceil(len(results) / 2))):
+            continue
+        f = np.array([m.frequency for m in matched])
+        z = np.array([m.damping_ratio for m in matched])
+        f_bound = float(np.sqrt(np.sum([m.frequency_std**2 for m in matched])) / len(matched))
+        z_bound = float(np.sqrt(np.sum([m.damping_ratio_std**2 for m in matched])) / len(matched))
+        fm, fs, fh = _interval(f, f_bound, confidence)
+        zm, zs, zh = _interval(z, z_bound, confidence)
+        summaries.append(
+            ModeSummary(
+                frequency=fm,
+                frequency_std=fs,
+                damping_ratio=zm,
+                damping_ratio_std=zs,
+                damping_ratio_ci=(zm - zh, zm + zh),
+                frequency_ci=(fm - fh, fm + fh),
+                records=len(matched),
+                values=tuple((float(a), float(b)) for a, b in zip(f, z, strict=True)),
+                damping_ratio_crlb=z_bound,
+                confidence=confidence,
+            )
+        )
+    return tuple(sorted(summaries, key=lambda s: s.frequency))

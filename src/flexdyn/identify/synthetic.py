@@ -1,0 +1,355 @@
+"""Realistic synthetic free-decay records with known truth, and the paper's test emulated.
+
+:func:`free_decay` simulates modes excited by a rectangular force pulse (exact response of each viscously
+damped mode to the pulse, not a bare sum of sinusoids), sampled by a sensor that measures acceleration,
+velocity or displacement, with white noise, a DC offset, a linear drift, a pre-trigger segment and optionally
+the force channel. The truth is given at the onset of the free decay (the end of the pulse).
+
+:func:`paper_record` emulates the paper's experiment: piezo square pulse, accelerometer, ``f_d = 39.4 Hz``,
+``zeta = 0.0088`` (bare hinges) or ``0.0142`` (with damping material). A weaker second mode (180 Hz,
+``zeta = 0.02``, a fifth of the first mode's amplitude) stands for the higher modes an accelerometer always
+sees; it is our assumption, not the paper's (set ``second_mode=False`` to leave it out).
+
+:func:`paper_vs_ours` runs the paper's single-period log decrement and the default estimator on the same record.
+
+Examples
+--------
+>>> record = paper_record("before", seed=3)
+>>> comparison = paper_vs_ours(record)
+>>> [round(m.frequency, 1) for m in comparison.truth]
+[39.4, 180.0]
+>>> comparison.error("nls") < comparison.error("logdec-paper")
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ._relations import QUANTITY_ORDER, pole_from_modal
+from .record import QUANTITIES, Record
+
+__all__ = [
+    "PAPER",
+    "EstimatorComparison",
+    "SyntheticRecord",
+    "TrueMode",
+    "free_decay",
+    "monte_carlo",
+    "paper_record",
+    "paper_vs_ours",
+]
+
+#: the paper's measured values (f_d and zeta before/after the damping material)
+PAPER = {"frequency": 39.4, "zeta_before": 0.0088, "zeta_after": 0.0142}
+
+
+@dataclass(frozen=True)
+class TrueMode:
+    frequency: float  # damped, Hz
+    damping_ratio: float
+    amplitude: float  # of the measured quantity at the onset
+    phase: float
+
+
+@dataclass(frozen=True)
+class SyntheticRecord(Record):
+    """A :class:`Record` that also knows its truth (modes at the onset, noise std)."""
+
+    truth: tuple[TrueMode, ...] = ()
+    noise_std: float = 0.0
+    onset_time: float = 0.0
+
+
+def _pulse_response(t, sigma, omega_d, width, order):
+    """Response of x'' + 2 sigma x' + omega_n^2 x = 1 for 0 < t < width (unit modal force) and its derivatives."""
+    omega_n2 = sigma**2 + omega_d**2
+
+    def step(tau):
+        tau = np.asarray(tau, dtype=float)
+        on = tau > 0
+        tp = np.where(on, tau, 0.0)
+        e = np.exp(-sigma * tp)
+        c, s = np.cos(omega_d * tp), np.sin(omega_d * tp)
+        if order == 0:
+            y = (1.0 - e * (c + sigma / omega_d * s)) / omega_n2
+        elif order == 1:
+            y = e * s / omega_d
+        else:
+            y = e * (c - sigma / omega_d * s)
+        return np.where(on, y, 0.0)
+
+    if width <= 0:
+        # ideal impulse of unit area: the derivative of the step response
+        order_impulse = order + 1
+        on = t > 0
+        tp = np.where(on, t, 0.0)
+        e = np.exp(-sigma * tp)
+        c, s = np.cos(omega_d * tp), np.sin(omega_d * tp)
+        forms = {
+            1: e * s / omega_d,
+            2: e * (c - sigma / omega_d * s),
+            3: e * ((sigma**2 - omega_d**2) / omega_d * s - 2 * sigma * c),
+        }
+        return np.where(on, forms[order_impulse], 0.0)
+    return step(t) - step(t - width)
+
+
+def _free_decay_amplitude(sigma, omega_d, width, order):
+    """Complex amplitude C (x = Re(C exp(s t')), t' from the end of the pulse) of the given derivative order."""
+    s = -sigma + 1j * omega_d
+    if width <= 0:
+        x0, v0 = 0.0, 1.0
+    else:
+        x0 = float(_pulse_response(np.array([width]), sigma, omega_d, width, 0)[0])
+        v0 = float(_pulse_response(np.array([width]), sigma, omega_d, width, 1)[0])
+    c_x = x0 - 1j * (v0 + sigma * x0) / omega_d
+    return c_x * s**order
+
+
+def free_decay(
+    frequency=39.4,
+    damping_ratio=0.0088,
+    amplitude=1.0,
+    *,
+    fs: float = 5000.0,
+    duration: float = 2.0,
+    noise: float = 0.0,
+    noise_std: float | None = None,
+    quantity: str = "acceleration",
+    pulse_width: float = 0.0,
+    pre_trigger: float = 0.0,
+    offset: float = 0.0,
+    drift: float = 0.0,
+    force: bool = False,
+    force_peak: float = 10.0,
+    seed=None,
+) -> SyntheticRecord:
+    """A pulse-excited free decay of one or several modes, with sensor noise.
+
+    Parameters
+    ----------
+    frequency, damping_ratio, amplitude : float or sequence
+        Damped natural frequency (Hz), damping ratio and amplitude of the measured quantity at the onset of
+        the free decay, per mode.
+    fs, duration : float
+        Sampling rate (Hz) and record length (s).
+    noise : float
+        White noise std as a fraction of the largest |signal| of the free decay (``0.05`` = "5 % of peak"); or
+        ``noise_std`` in signal units.
+    quantity : str
+        What the sensor measures: ``acceleration`` (accelerometer), ``velocity``, ``displacement``.
+    pulse_width : float
+        Width of the rectangular force pulse, s (0: an ideal impulse).
+    pre_trigger : float
+        Time before the pulse, s (a real acquisition records some).
+    offset, drift : float
+        DC offset (signal units) and linear drift (units per second) of the sensor.
+    force : bool
+        Also record the force channel (a rectangular pulse of ``force_peak``).
+
+    Examples
+    --------
+    >>> record = free_decay([39.4, 180.0], [0.0142, 0.02], [1.0, 0.3], noise=0.05, seed=0)
+    >>> record.signal.shape, [m.frequency for m in record.truth]
+    ((10000,), [39.4, 180.0])
+    """
+    if quantity not in QUANTITIES:
+        raise InputError(f"quantity {quantity!r}: must be one of {', '.join(QUANTITIES)}")
+    frequency, damping_ratio, amplitude = np.broadcast_arrays(
+        np.atleast_1d(np.asarray(frequency, dtype=float)),
+        np.atleast_1d(np.asarray(damping_ratio, dtype=float)),
+        np.atleast_1d(np.asarray(amplitude, dtype=float)),
+    )
+    if np.any(frequency <= 0) or np.any(frequency >= fs / 2):
+        raise InputError(f"frequencies {frequency} Hz: must lie in (0, fs/2 = {fs / 2:g})")
+    if np.any(damping_ratio <= 0) or np.any(damping_ratio >= 1):
+        raise InputError(f"damping ratios {damping_ratio}: must lie in (0, 1)")
+    rng = np.random.default_rng(seed)
+    dt = 1.0 / fs
+    n = round(duration * fs)
+    t = np.arange(n) * dt
+    start = round(pre_trigger * fs) * dt
+    width = round(pulse_width * fs) * dt
+    order = QUANTITY_ORDER[quantity]
+    clean = np.zeros(n)
+    truth = []
+    for f, z, amp in zip(frequency, damping_ratio, amplitude, strict=True):
+        sigma, omega_d = (float(v) for v in pole_from_modal(f, z))
+        c = _free_decay_amplitude(sigma, omega_d, width, order)
+        gain = amp / abs(c)
+        clean += gain * _pulse_response(t - start, sigma, omega_d, width, order)
+        if width <= 0 and order == 2:
+            # an accelerometer sees the impulse itself: a one-sample spike of the impulse's area
+            clean[round(start / dt)] += gain / dt
+        truth.append(TrueMode(float(f), float(z), float(amp), float(np.angle(c))))
+    if noise_std is None:
+        # "5 % of peak": of the free decay's peak (the pulse's own transient does not count)
+        noise_std = noise * float(np.max(np.abs(clean[t > start + width + 0.5 * dt])))
+    signal = clean + offset + drift * t + noise_std * rng.standard_normal(n)
+    force_samples = None
+    if force:
+        force_samples = np.where((t >= start) & (t < start + max(width, dt)), force_peak, 0.0)
+        force_samples = force_samples + 1e-3 * force_peak * rng.standard_normal(n)
+    unit = {"acceleration": "m/s^2", "velocity": "m/s", "displacement": "m"}[quantity]
+    return SyntheticRecord(
+        signal=signal,
+        dt=dt,
+        quantity=quantity,
+        unit=unit,
+        source="synthetic",
+        channel=quantity,
+        force=force_samples,
+        force_unit="N" if force else "",
+        assumptions=("synthetic record: pulse-excited viscously damped modes plus white noise",),
+        truth=tuple(truth),
+        noise_std=float(noise_std),
+        onset_time=start + width,
+    )
+
+
+def paper_record(
+    state: str = "before",
+    *,
+    noise: float = 0.05,
+    fs: float = 5000.0,
+    duration: float = 2.0,
+    second_mode: bool = True,
+    seed=None,
+    **kwargs,
+) -> SyntheticRecord:
+    """The paper's accelerometer test emulated: ``state`` is ``before`` (zeta 0.0088) or ``after`` (0.0142)."""
+    if state not in ("before", "after"):
+        raise InputError(f"state {state!r}: must be 'before' or 'after'")
+    zeta = PAPER["zeta_before"] if state == "before" else PAPER["zeta_after"]
+    frequency, damping, amplitude = [PAPER["frequency"]], [zeta], [1.0]
+    if second_mode:
+        frequency.append(180.0)
+        damping.append(0.02)
+        amplitude.append(0.2)
+    options = {"pulse_width": 2e-3, "pre_trigger": 0.05, "offset": 0.02, **kwargs}
+    return free_decay(frequency, damping, amplitude, fs=fs, duration=duration, noise=noise, seed=seed, **options)
+
+
+@dataclass(frozen=True)
+class EstimatorComparison:
+    """Several estimators on the same record, against its truth when known."""
+
+    record: Record
+    results: dict
+    truth: tuple[TrueMode, ...] = ()
+    mode_frequency: float = field(default=float("nan"))
+
+    def mode(self, method: str):
+        """The estimated mode nearest the compared frequency."""
+        modes = self.results[method].modes
+        return min(modes, key=lambda m: abs(m.frequency - self.mode_frequency))
+
+    def error(self, method: str) -> float:
+        """Relative damping error of ``method`` against the truth (NaN when no truth)."""
+        if not self.truth:
+            return float("nan")
+        true = min(self.truth, key=lambda m: abs(m.frequency - self.mode_frequency))
+        return float(self.mode(method).damping_ratio / true.damping_ratio - 1.0)
+
+    def rows(self) -> list[dict]:
+        rows = []
+        for method, _result in self.results.items():
+            m = self.mode(method)
+            rows.append({
+                "method": method,
+                "frequency": m.frequency,
+                "damping_ratio": m.damping_ratio,
+                "damping_ratio_std": m.damping_ratio_std,
+                "relative_error": self.error(method),
+                "uncertainty": m.uncertainty,
+            })
+        return rows
+
+    def plot(self, ax=None):
+        from .plots import plot_estimator_comparison
+
+        return plot_estimator_comparison(self, ax=ax)
+
+
+def paper_vs_ours(record: Record | None = None, methods=("logdec-paper", "nls"), seed=None) -> EstimatorComparison:
+    """The paper's estimator and ours (and any others in ``methods``) on the same record.
+
+    ``record`` defaults to :func:`paper_record` ``("before")``. Compared on the mode nearest 39.4 Hz (or the
+    strongest mode of a measured record).
+    """
+    from .core import identify
+
+    record = paper_record("before", seed=seed) if record is None else record
+    results = {method: identify(record, method=method, seed=0 if seed is None else seed) for method in methods}
+    truth = getattr(record, "truth", ())
+    if truth:
+        target = truth[0].frequency
+    else:
+        reference = results[methods[-1]].modes
+        target = max(reference, key=lambda m: m.amplitude).frequency
+    return EstimatorComparison(record=record, results=results, truth=tuple(truth), mode_frequency=float(target))
+
+
+def monte_carlo(
+    make_record,
+    methods=("nls",),
+    runs: int = 100,
+    seed: int = 0,
+    target: float | None = None,
+    **identify_options,
+) -> dict:
+    """Bias, scatter and CRLB of the damping estimate per method over ``runs`` noisy records.
+
+    ``make_record(rng)`` returns a :class:`SyntheticRecord`. Returns per method: ``bias`` (relative),
+    ``std`` (of zeta-hat), ``crlb`` (mean bound), ``ratio`` (std / crlb), ``failures`` (runs that raised).
+    """
+    from .core import identify
+    from .crlb import crlb
+
+    rng = np.random.default_rng(seed)
+    estimates = {m: [] for m in methods}
+    bounds = []
+    failures = dict.fromkeys(methods, 0)
+    true_zeta = None
+    for _ in range(runs):
+        record = make_record(rng)
+        truth = record.truth
+        goal = truth[0].frequency if target is None else target
+        true_mode = min(truth, key=lambda m: abs(m.frequency - goal))
+        true_zeta = true_mode.damping_ratio
+        # the exact bound for this record's truth (all modes, offset estimated), samples from the onset
+        n0 = round(record.onset_time / record.dt)
+        t = np.arange(record.signal.size - n0) * record.dt
+        sig, om = pole_from_modal([m.frequency for m in truth], [m.damping_ratio for m in truth])
+        amp = np.array([m.amplitude for m in truth])
+        ph = np.array([m.phase for m in truth])
+        bound = crlb(t, sig, om, amp * np.cos(ph), -amp * np.sin(ph), record.noise_std)
+        k = truth.index(true_mode)
+        bounds.append(bound.damping_ratio_std[k])
+        for method in methods:
+            try:
+                result = identify(record, method=method, bootstrap=0, **identify_options)
+            except InputError:
+                failures[method] += 1
+                continue
+            mode = min(result.modes, key=lambda m: abs(m.frequency - goal))
+            estimates[method].append(mode.damping_ratio)
+    summary = {}
+    mean_bound = float(np.sqrt(np.mean(np.square(bounds))))
+    for method in methods:
+        values = np.array(estimates[method])
+        std = float(np.std(values, ddof=1)) if values.size > 1 else float("nan")
+        summary[method] = {
+            "bias": float(np.mean(values) / true_zeta - 1.0) if values.size else float("nan"),
+            "bias_std_error": float(std / np.sqrt(values.size) / true_zeta) if values.size > 1 else float("nan"),
+            "std": std,
+            "crlb": mean_bound,
+            "ratio": std / mean_bound,
+            "failures": failures[method],
+            "runs": runs,
+        }
+    return summary

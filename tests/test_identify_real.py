@@ -1,0 +1,85 @@
+"""Real data: five hammer impacts (pyFRF), analysed as a user would, checked for consistency.
+
+Nobody knows the truth of this structure, so the checks are the ones the data allow: different estimators agree
+on a well separated mode, the close pair near 900 Hz comes out as two modes in every impact, and the
+repeat-to-repeat scatter is reported (and, as usual for real tests, exceeds the CRLB).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flexdyn.identify import identify, read_record, summarize
+
+DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "pyfrf-impacts"
+FILES = sorted(DATA.glob("measurements_*.npy"))
+pytestmark = pytest.mark.skipif(len(FILES) != 5, reason=f"real data not found in {DATA}")
+BAND = (700.0, 1000.0)
+
+
+@pytest.fixture(scope="module")
+def results():
+    return [identify(read_record(path), band=BAND) for path in FILES]
+
+
+def _near(result, frequency, tolerance):
+    modes = [m for m in result.modes if abs(m.frequency - frequency) < tolerance]
+    return min(modes, key=lambda m: abs(m.frequency - frequency)) if modes else None
+
+
+def test_reader_finds_time_force_and_response():
+    record = read_record(FILES[0])
+    assert record.fs == pytest.approx(25600.0, rel=1e-9)
+    assert record.force is not None and record.channel == "2"
+
+
+def test_estimators_agree_on_a_well_separated_mode(results):
+    # 851.6 Hz lies 28 Hz from its neighbours, 20 half-power bandwidths: single-mode estimators can isolate it.
+    reference = _near(results[0], 851.6, 1.0)
+    assert reference is not None
+    record = read_record(FILES[0])
+    narrow = (835.0, 870.0)
+    values = {m: _near(identify(record, method=m, band=narrow, bootstrap=10), 851.6, 1.0) for m in
+              ("logdec", "logdec-regression", "hilbert", "half-power")}
+    # the pencil is a multi-mode estimator like NLS: same wide band
+    values["pencil"] = _near(identify(record, method="pencil", band=BAND), 851.6, 1.0)
+    for method, mode in values.items():
+        assert mode is not None, method
+        assert mode.frequency == pytest.approx(851.6, abs=0.5), method
+    # time-domain estimators and the pencil: within 15 % of the NLS value (their bias near the noise floor is
+    # -3 ... -15 %)
+    for method in ("logdec", "logdec-regression", "hilbert", "pencil"):
+        assert values[method].damping_ratio == pytest.approx(reference.damping_ratio, rel=0.15), method
+    # half-power: 1 s record, ~2 native lines in the band: biased high (+8 % or more), and says so
+    assert values["half-power"].damping_ratio == pytest.approx(reference.damping_ratio, rel=0.35)
+    hp = identify(record, method="half-power", band=narrow, bootstrap=0)
+    assert any("native spectral lines" in w for w in hp.warnings)
+
+
+def test_close_pair_near_900_hz_is_two_modes_in_every_impact(results):
+    for result in results:
+        low = _near(result, 900.0, 1.5)
+        high = _near(result, 906.8, 2.0)
+        assert low is not None and high is not None, result.record.name
+        separation = high.frequency - low.frequency
+        assert separation > 5 * np.hypot(low.frequency_std, high.frequency_std)
+        # both are lightly damped resonances, the weaker one about a tenth of the stronger
+        assert 0 < low.damping_ratio < 0.01 and 0 < high.damping_ratio < 0.01
+        assert 0.02 < high.amplitude / low.amplitude < 0.5
+
+
+def test_scatter_across_the_five_impacts_is_reported(results):
+    summaries = summarize(results)
+    by_frequency = {round(s.frequency): s for s in summaries}
+    for f in (852, 900):
+        s = by_frequency[f]
+        assert s.records == 5
+        relative = s.damping_ratio_std / s.damping_ratio
+        # real repeat-to-repeat scatter: a few percent (1-17 % is typical of repeated hammer impacts)
+        assert 0.001 < relative < 0.3
+        assert s.damping_ratio_ci[0] < s.damping_ratio < s.damping_ratio_ci[1]
+        # and far above what white noise alone would allow
+        assert s.scatter_over_bound > 1.0
