@@ -1,0 +1,193 @@
+"""``flexdyn compare``: every method on one mechanism, per mode and per period, with relative differences."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+from ..errors import InputError
+from ._common import console, print_json
+
+__all__ = ["integrators_from_options", "register", "run_comparison"]
+
+_NAMES = {"prb": "PRB", "prb_compliance": "PRB compliance", "fem": "FE plane stress",
+          "fem_plane_strain": "FE plane strain", "fem_3d": "FE 3D", "measured": "measured"}
+
+
+def integrators_from_options(integrator: str, step: float | None, rtol: float, coarse_step: float | None):
+    """The integrators a command asked for: the main one, plus a fixed-step Newmark one when ``coarse_step``."""
+    from ..compare import Integrator
+
+    chosen = [Integrator(integrator, rtol=rtol, atol=rtol * 1e-2, step=step)]
+    if coarse_step is not None:
+        chosen.append(Integrator("newmark", step=coarse_step))
+    return tuple(chosen)
+
+
+def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] | None = None,
+                   integrator: str = "DOP853", step: float | None = None, rtol: float = 1e-12,
+                   coarse_step: float | None = None, duration: float | None = None, output: str | None = None,
+                   fem: bool = True, fem_3d: bool = False, elements_across_neck: float | None = None,
+                   modes: int = 4, progress=None):
+    """Load ``file`` and run :func:`flexdyn.compare.study.compare_mechanism` with command-line options."""
+    from ..compare.study import compare_mechanism
+    from ..mechanism import load
+
+    for value, name in ((step, "--step"), (coarse_step, "--coarse-step"), (duration, "--duration")):
+        if value is not None and not (value > 0 and math.isfinite(value)):
+            raise InputError(f"{name} {value!r}: must be a number > 0")
+    if not 0 < rtol < 1:
+        raise InputError(f"--rtol {rtol!r}: must be between 0 and 1")
+    for z in zeta or ():
+        if not 0 <= z < 1:
+            raise InputError(f"--zeta {z!r}: must be >= 0 and < 1 (an under-damped free decay)")
+    if modes < 1:
+        raise InputError(f"--modes {modes}: must be >= 1")
+    mech = load(file)
+    for path in measured or ():
+        if not Path(path).is_file():
+            raise InputError(f"--measured {path}: no such file")
+    options = {} if elements_across_neck is None else {"elements_across_neck": elements_across_neck}
+    return compare_mechanism(
+        mech, [str(p) for p in measured or ()], fem=fem, fem_3d=fem_3d, fem_options=options,
+        zetas=list(zeta) if zeta else None, output=output,
+        integrators=integrators_from_options(integrator, step, rtol, coarse_step), duration=duration,
+        modes=modes, progress=progress)
+
+
+def _print(result) -> None:
+    mech = result.mechanism
+    console.print(f"[bold]{escape(mech.name)}[/bold]  ({escape(mech.source)})")
+    table = result.modes
+    reference = _NAMES.get(table.reference, table.reference)
+    modes = Table(title=f"Natural frequencies (Hz), difference against {reference}", show_edge=False)
+    modes.add_column("mode", justify="right")
+    for name in table.sources:
+        modes.add_column(escape(_NAMES.get(name, name)), justify="right")
+    rows = table.rows()
+    for entry in rows:
+        cells = [str(entry["mode"])]
+        for name in table.sources:
+            item = entry.get(name)
+            if item is None:
+                cells.append("-")
+                continue
+            text = f"{item['frequency']:.5g}"
+            if item.get("frequency_std") is not None and math.isfinite(item["frequency_std"]):
+                text += f" ± {item['frequency_std']:.2g}"
+            if name != table.reference and item["relative_difference"] is not None:
+                text += f" ({100 * item['relative_difference']:+.2f} %)"
+            cells.append(text)
+        modes.add_row(*cells)
+    console.print(modes)
+    if rows:
+        damping = [f"{_NAMES.get(k, k)} {v['damping_ratio']:.4g}"
+                   + (f" ± {v['damping_ratio_std']:.2g}" if v.get("damping_ratio_std") is not None else "")
+                   for k, v in rows[0].items() if k != "mode"]
+        console.print("damping ratio of mode 1: " + escape(", ".join(damping)))
+    for name, reason in result.skipped.items():
+        console.print(f"[yellow]not run[/yellow] {escape(_NAMES.get(name, name))}: {escape(reason)}")
+    for dyn in result.dynamics:
+        has_fem = dyn.fem is not None
+        title = (f"Free decay at {result.output}, ζ = {dyn.zeta:.4g}, T_d = {dyn.damped_period:.6g} s: "
+                 f"{dyn.label} and {'FE' if has_fem else 'no FE'} against the closed form")
+        peaks = Table(title=escape(title), show_edge=False)
+        for column in ["k", "t (s)", f"v ({dyn.velocity_unit})", "Δt/T_d", "Δv/v",
+                       *(["FE Δt/T_d", "FE Δv/v"] if has_fem else [])]:
+            peaks.add_column(escape(column), justify="right")
+        for row in dyn.rows():
+            peaks.add_row(str(row["period"]), f"{row['time_closed_form']:.6f}",
+                          f"{row['velocity_closed_form']:.5g}", f"{row['time_error']:.2e}",
+                          f"{row['velocity_error']:.2e}",
+                          *([f"{row['time_error_fem']:.3g}", f"{row['velocity_error_fem']:.3g}"] if has_fem else []))
+        console.print(peaks)
+        console.print(f"  numerical: {escape(dyn.numerical.method)}; drift {dyn.drift():.2e} of a period per "
+                      "period")
+        if has_fem:
+            console.print(f"  FE: {escape(dyn.fem.method)}; drift {dyn.drift('fem'):.3g} of a period per period "
+                          "(a different natural frequency, not an integration error)")
+
+
+def _write(result, folder: Path) -> list[str]:
+    import csv
+    import json
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..report.figures import period_error_figure
+    from ..report.html import jsonable
+
+    written = ["comparison.json"]
+    (folder / "comparison.json").write_text(json.dumps(jsonable(result.to_json()), indent=2))
+    rows = result.to_json()["periods"]
+    if rows:
+        keys = list(dict.fromkeys(k for row in rows for k in row))
+        with open(folder / "periods.csv", "w", newline="") as handle:
+            writer = csv.DictWriter(handle, keys)
+            writer.writeheader()
+            writer.writerows(rows)
+        written.append("periods.csv")
+    figures = [(result.modes.plot().figure, "frequencies")]
+    if result.dynamics:
+        figures.append((period_error_figure(result.dynamics), "period-errors"))
+    for fig, name in figures:
+        for ext in ("png", "svg"):
+            fig.savefig(folder / f"{name}.{ext}", dpi=130)
+            written.append(f"{name}.{ext}")
+        plt.close(fig)
+    return written
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def compare(
+        file: str = typer.Argument(..., help="Mechanism description (TOML path) or a shipped example name."),
+        measured: list[str] = typer.Option(None, "--measured", help="Measured free-decay record (CSV, NPY, UFF "
+                                           "58, WAV); repeat for several records."),
+        json_output: bool = typer.Option(False, "--json", help="Print machine-readable results (SI units)."),
+        out: Path = typer.Option(None, "--out", help="Folder for comparison.json, periods.csv and figures."),
+        zeta: list[float] = typer.Option(None, "--zeta", help="Damping ratio of a free decay; repeat for "
+                                         "several (default: measured, else the file's modal ratio)."),
+        integrator: str = typer.Option("DOP853", "--integrator", help="DOP853, RK45, Radau, LSODA (adaptive), "
+                                       "newmark or rk4 (fixed step, needs --step)."),
+        step: float = typer.Option(None, "--step", help="Fixed step (newmark, rk4) or largest step, s."),
+        rtol: float = typer.Option(1e-12, "--rtol", help="Relative tolerance of an adaptive integrator."),
+        coarse_step: float = typer.Option(None, "--coarse-step", help="Also integrate with fixed-step Newmark "
+                                          "at this step, s, to show its phase error."),
+        duration: float = typer.Option(None, "--duration", help="Length of the free decay, s (default: until "
+                                       "the envelope falls to 1 %, 40 to 300 periods)."),
+        output: str = typer.Option(None, "--output", help="Port the free decay is read at."),
+        no_fem: bool = typer.Option(False, "--no-fem", help="Skip the FE model."),
+        fem_3d: bool = typer.Option(False, "--fem-3d", help="Also run the FE model as a 3D solid (slow)."),
+        elements_across_neck: float = typer.Option(None, "--elements-across-neck",
+                                                   help="FE mesh density in the hinge necks."),
+        modes: int = typer.Option(4, "--modes", help="Modes per model."),
+    ) -> None:
+        """Compare PRB (both hinge models), FE and measurement per mode, and free decays per period."""
+        result = run_comparison(file, measured, zeta=zeta, integrator=integrator, step=step, rtol=rtol,
+                                coarse_step=coarse_step, duration=duration, output=output, fem=not no_fem,
+                                fem_3d=fem_3d, elements_across_neck=elements_across_neck, modes=modes,
+                                progress=None if json_output else
+                                (lambda stage: console.print(f"[dim]{escape(stage)} ...[/dim]")))
+        files = []
+        if out is not None:
+            from ..outputs import output_folder
+
+            with output_folder(out) as staging:
+                files = _write(result, staging)
+        if json_output:
+            data = result.to_json()
+            if files:
+                data["files"] = [str(Path(out) / f) for f in files]
+            print_json(data)
+        else:
+            _print(result)
+            if files:
+                console.print(f"wrote {len(files)} files to {escape(str(out))}")

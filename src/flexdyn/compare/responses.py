@@ -1,0 +1,448 @@
+"""Free responses of a linear model M q'' + C q' + K q = 0, evaluated as continuous functions of time.
+
+Each response reads one output channel y = d . q (a port's direction, or a coordinate) and gives its
+displacement, velocity and acceleration at any time, plus the exact times where the acceleration crosses zero
+(the velocity extrema), so that peaks are located to round-off rather than picked from samples.
+
+Three kinds, for the three columns of a dynamic comparison:
+
+:class:`SingleModeResponse`
+    the closed form of the damped oscillator; the velocity extrema are solved analytically.
+:class:`ExactLinearResponse`
+    the exact solution of any small linear model, from the eigen-decomposition of its state matrix (the closed
+    form in several degrees of freedom; modal superposition of the FE modes uses it too).
+:class:`IntegratedResponse`
+    a numerical time integration (``scipy.integrate.solve_ivp`` with dense output, or a fixed-step Newmark or
+    Runge-Kutta scheme with Hermite interpolation between steps), whose phase error is what the comparison shows.
+
+Examples
+--------
+>>> import numpy as np
+>>> exact = SingleModeResponse(omega_n=2 * np.pi, zeta=0.01, x0=1.0, v0=0.0)
+>>> t = exact.acceleration_zeros(1.0)
+>>> t.round(6)          # velocity extrema of a 1 Hz oscillator released from rest
+array([0.248421, 0.748446])
+>>> float(abs(exact.acceleration(t)).max()) < 1e-12
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.integrate
+import scipy.interpolate
+import scipy.linalg
+import scipy.optimize
+
+from ..errors import InputError
+
+__all__ = [
+    "ExactLinearResponse",
+    "IntegratedResponse",
+    "Integrator",
+    "SingleModeResponse",
+    "integrate",
+    "modal_superposition",
+]
+
+# Grid used to bracket the zeros of the acceleration before refining them with brentq: this many samples per
+# shortest period of the model. Zeros of a single damped mode are half a period apart, so 32 samples per period
+# brackets each one with a wide margin; several modes need it only for their fastest component.
+_SAMPLES_PER_PERIOD = 32
+
+
+def _as_matrix(value, name: str) -> np.ndarray:
+    matrix = np.atleast_2d(np.asarray(value, dtype=float))
+    if matrix.ndim != 2 or matrix.shape[0] != matrix.shape[1]:
+        raise InputError(f"{name}: must be a square matrix, got shape {np.shape(value)}")
+    if not np.all(np.isfinite(matrix)):
+        raise InputError(f"{name}: contains NaN or inf")
+    return matrix
+
+
+def _system(M, C, K, x0, v0, output):
+    M, C, K = _as_matrix(M, "M"), _as_matrix(C, "C"), _as_matrix(K, "K")
+    n = M.shape[0]
+    if C.shape != (n, n) or K.shape != (n, n):
+        raise InputError(f"M, C, K: shapes {M.shape}, {C.shape}, {K.shape} differ")
+    x0 = np.broadcast_to(np.asarray(x0, dtype=float), (n,)).copy()
+    v0 = np.broadcast_to(np.asarray(v0, dtype=float), (n,)).copy()
+    output = np.broadcast_to(np.asarray(output, dtype=float), (n,)).copy()
+    if not np.any(output):
+        raise InputError("output: the output vector is zero")
+    return M, C, K, x0, v0, output
+
+
+def _bracketed_zeros(func, t_end: float, dt: float, t_start: float = 0.0) -> np.ndarray:
+    """Zeros of a smooth scalar function on (t_start, t_end], bracketed on a grid and refined with brentq."""
+    count = int(np.ceil((t_end - t_start) / dt)) + 1
+    if count > 5_000_000:
+        raise InputError(f"duration {t_end:g} s is too long for the model's shortest period ({dt * 32:g} s)")
+    grid = np.linspace(t_start, t_end, count)
+    values = func(grid)
+    sign = np.sign(values)
+    roots = [grid[i] for i in np.flatnonzero(sign == 0) if i > 0]
+    change = np.flatnonzero(sign[:-1] * sign[1:] < 0)
+    def scalar(t):
+        return float(func(np.array([t]))[0])
+
+    for i in change:
+        a, b = grid[i], grid[i + 1]
+        fa, fb = scalar(a), scalar(b)
+        if fa == 0.0 or fb == 0.0 or np.sign(fa) == np.sign(fb):
+            # vectorised and scalar evaluation disagree in the last bit at a value ~ round-off: no crossing
+            continue
+        roots.append(scipy.optimize.brentq(scalar, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+    return np.sort(np.asarray(roots, dtype=float))
+
+
+@dataclass(frozen=True, eq=False)
+class SingleModeResponse:
+    """Closed-form free response of one damped mode, y(t) = scale q(t), q'' + 2 zeta omega_n q' + omega_n^2 q = 0.
+
+    Under-damped only (0 <= zeta < 1). With v(t) = B e^(-sigma t) cos(omega_d t + beta) the acceleration is
+    a(t) = -B omega_n e^(-sigma t) cos(omega_d t + beta - gamma), cos(gamma) = zeta, so the velocity extrema are
+    at t_m = (pi/2 + m pi + gamma - beta) / omega_d exactly.
+
+    Parameters
+    ----------
+    omega_n : float
+        Undamped natural angular frequency, rad/s.
+    zeta : float
+        Damping ratio.
+    x0, v0 : float
+        Initial displacement and velocity of the output channel.
+    """
+
+    omega_n: float
+    zeta: float
+    x0: float
+    v0: float = 0.0
+
+    def __post_init__(self):
+        if not (self.omega_n > 0 and np.isfinite(self.omega_n)):
+            raise InputError(f"omega_n = {self.omega_n!r} rad/s, must be a finite number > 0")
+        if not 0 <= self.zeta < 1:
+            raise InputError(f"zeta = {self.zeta!r}, the closed form needs an under-damped mode (0 <= zeta < 1)")
+
+    method = "closed form (damped oscillator, analytic extrema)"
+
+    @property
+    def sigma(self) -> float:
+        return self.zeta * self.omega_n
+
+    @property
+    def omega_d(self) -> float:
+        return self.omega_n * np.sqrt(1.0 - self.zeta**2)
+
+    @property
+    def shortest_period(self) -> float:
+        return 2 * np.pi / self.omega_d
+
+    def _coefficients(self):
+        # v = e^(-sigma t) (v0 cos(wd t) - (wn^2 x0 + sigma v0)/wd sin(wd t)) = B e^(-sigma t) cos(wd t + beta)
+        b_sin = (self.omega_n**2 * self.x0 + self.sigma * self.v0) / self.omega_d
+        return np.hypot(self.v0, b_sin), np.arctan2(b_sin, self.v0)
+
+    def displacement(self, t) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        wd, s = self.omega_d, self.sigma
+        return np.exp(-s * t) * (self.x0 * np.cos(wd * t) + (self.v0 + s * self.x0) / wd * np.sin(wd * t))
+
+    def velocity(self, t) -> np.ndarray:
+        big_b, beta = self._coefficients()
+        t = np.asarray(t, dtype=float)
+        return big_b * np.exp(-self.sigma * t) * np.cos(self.omega_d * t + beta)
+
+    def acceleration(self, t) -> np.ndarray:
+        big_b, beta = self._coefficients()
+        gamma = np.arccos(self.zeta)
+        t = np.asarray(t, dtype=float)
+        return -big_b * self.omega_n * np.exp(-self.sigma * t) * np.cos(self.omega_d * t + beta - gamma)
+
+    def acceleration_zeros(self, t_end: float) -> np.ndarray:
+        """Times in (0, t_end] where the acceleration is zero (every velocity extremum), analytically."""
+        _, beta = self._coefficients()
+        gamma = np.arccos(self.zeta)
+        phase0 = np.pi / 2 + gamma - beta
+        m_first = int(np.floor(-phase0 / np.pi)) + 1
+        m_last = int(np.floor((self.omega_d * t_end - phase0) / np.pi))
+        times = (phase0 + np.pi * np.arange(m_first, m_last + 1)) / self.omega_d
+        return times[(times > 0) & (times <= t_end)]
+
+
+@dataclass(frozen=True, eq=False)
+class ExactLinearResponse:
+    """Exact free response of M q'' + C q' + K q = 0 read at the output y = d . q.
+
+    The state z = [q, q'] obeys z' = A z; with A = V diag(lambda) V^-1, z(t) = V diag(e^(lambda t)) V^-1 z0, which
+    is exact at any time (no time stepping). Zeros of the acceleration are bracketed on a grid of 32 points per
+    shortest damped period and refined by brentq on the analytic acceleration.
+
+    Examples
+    --------
+    >>> exact = ExactLinearResponse.from_matrices([[2.0]], [[0.04]], [[8.0]], x0=[1.0], v0=[0.0], output=[1.0])
+    >>> one = SingleModeResponse(omega_n=2.0, zeta=0.005, x0=1.0)
+    >>> bool(np.allclose(exact.acceleration_zeros(10.0), one.acceleration_zeros(10.0), rtol=0, atol=1e-13))
+    True
+    """
+
+    eigenvalues: np.ndarray
+    displacement_coefficients: np.ndarray
+    shortest_period: float
+    method: str = "exact linear solution (eigen-decomposition of the state matrix)"
+
+    @classmethod
+    def from_matrices(cls, M, C, K, x0, v0, output, method: str | None = None) -> ExactLinearResponse:
+        M, C, K, x0, v0, output = _system(M, C, K, x0, v0, output)
+        n = M.shape[0]
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+        lam, V = scipy.linalg.eig(A)
+        if np.linalg.cond(V) > 1e10:
+            raise InputError("the state matrix is defective (critically damped or rigid-body mode): "
+                             "the eigen-decomposition solution does not apply")
+        coefficients = (output @ V[:n]) * np.linalg.solve(V, np.concatenate([x0, v0]))
+        oscillating = np.abs(lam.imag) > 0
+        omega = np.abs(lam.imag[oscillating]).max() if oscillating.any() else np.abs(lam).max()
+        return cls(lam, coefficients, 2 * np.pi / omega, method or cls.method)
+
+    def _evaluate(self, t, power: int) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        terms = self.displacement_coefficients * self.eigenvalues**power
+        return np.real(np.exp(np.multiply.outer(t, self.eigenvalues)) @ terms)
+
+    def displacement(self, t) -> np.ndarray:
+        return self._evaluate(t, 0)
+
+    def velocity(self, t) -> np.ndarray:
+        return self._evaluate(t, 1)
+
+    def acceleration(self, t) -> np.ndarray:
+        return self._evaluate(t, 2)
+
+    def acceleration_zeros(self, t_end: float) -> np.ndarray:
+        return _bracketed_zeros(self.acceleration, t_end, self.shortest_period / _SAMPLES_PER_PERIOD)
+
+
+def modal_superposition(frequencies, damping_ratios, port_shapes, modal_x0, modal_v0=None,
+                        method: str = "modal superposition (exact per mode)") -> ExactLinearResponse:
+    """Exact free response from modes: y(t) = sum_j phi_j q_j(t), each q_j a damped oscillator.
+
+    Parameters
+    ----------
+    frequencies : array_like
+        Undamped natural frequencies, Hz.
+    damping_ratios : array_like
+        Modal damping ratios.
+    port_shapes : array_like
+        Output displacement per unit modal coordinate (``ModalResult.port_shapes[port]``).
+    modal_x0, modal_v0 : array_like
+        Initial modal coordinates and velocities.
+
+    Examples
+    --------
+    >>> r = modal_superposition([1.0], [0.01], [2.0], [0.5])
+    >>> float(r.displacement(0.0))
+    1.0
+    """
+    omega = 2 * np.pi * np.asarray(frequencies, dtype=float)
+    zeta = np.broadcast_to(np.asarray(damping_ratios, dtype=float), omega.shape)
+    m = omega.size
+    modal_v0 = np.zeros(m) if modal_v0 is None else modal_v0
+    return ExactLinearResponse.from_matrices(np.eye(m), np.diag(2 * zeta * omega), np.diag(omega**2),
+                                             modal_x0, modal_v0, port_shapes, method=method)
+
+
+@dataclass(frozen=True)
+class Integrator:
+    """A numerical time integrator and its settings.
+
+    Parameters
+    ----------
+    method : str
+        Any ``scipy.integrate.solve_ivp`` method ("DOP853", "RK45", "Radau", "LSODA", ...), adaptive with dense
+        output; or a fixed-step scheme: "newmark" (average acceleration, gamma 1/2, beta 1/4: the trapezoidal
+        rule of structural dynamics, no numerical damping, period elongation about (omega h)^2/12) or "rk4"
+        (classical explicit Runge-Kutta).
+    rtol, atol : float
+        Tolerances of the adaptive methods (atol relative to the size of the initial state).
+    step : float or None
+        Fixed step h, s (required for "newmark" and "rk4"); for adaptive methods the largest step allowed.
+    """
+
+    method: str = "DOP853"
+    rtol: float = 1e-12
+    atol: float = 1e-14
+    step: float | None = None
+
+    FIXED_STEP = ("newmark", "rk4")
+    ADAPTIVE = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
+
+    def __post_init__(self):
+        if self.method in self.FIXED_STEP:
+            if self.step is None or not self.step > 0:
+                raise InputError(f"integrator {self.method!r}: needs a fixed step > 0, got {self.step!r}")
+        elif self.method not in self.ADAPTIVE:
+            known = ", ".join([*self.ADAPTIVE, *self.FIXED_STEP])
+            raise InputError(f"integrator {self.method!r}: unknown, expected one of {known}")
+
+    @property
+    def label(self) -> str:
+        """A short name for legends: "DOP853 rtol 1e-12", "Newmark h = 0.001 s"."""
+        if self.method == "newmark":
+            return f"Newmark h = {self.step:.3g} s"
+        if self.method == "rk4":
+            return f"RK4 h = {self.step:.3g} s"
+        return f"{self.method} rtol {self.rtol:.0e}"
+
+    @property
+    def description(self) -> str:
+        if self.method == "newmark":
+            return f"Newmark average acceleration (trapezoidal), fixed step h = {self.step:.4g} s"
+        if self.method == "rk4":
+            return f"classical Runge-Kutta 4, fixed step h = {self.step:.4g} s"
+        step = "" if self.step is None else f", max step {self.step:.4g} s"
+        return f"scipy solve_ivp {self.method}, rtol = {self.rtol:.0e}, atol = {self.atol:.0e}{step}, dense output"
+
+
+@dataclass(frozen=True, eq=False)
+class IntegratedResponse:
+    """A numerically integrated free response with a continuous interpolant.
+
+    For adaptive methods, ``solution`` is solve_ivp's dense output and the acceleration comes from the equation
+    of motion on the interpolated state; zeros are bracketed on a grid and refined with brentq. For fixed-step
+    schemes the output velocity is the cubic Hermite interpolant of the step values (v_n, a_n); its derivative
+    is piecewise quadratic and its zeros are found exactly.
+    """
+
+    integrator: Integrator
+    shortest_period: float
+    steps: int
+    _evaluate: object
+    _zeros: object
+    mean_step: float | None = None
+    largest_step: float | None = None
+
+    @property
+    def method(self) -> str:
+        if self.largest_step is None:
+            return f"{self.integrator.description} ({self.steps} steps)"
+        return (f"{self.integrator.description} ({self.steps} steps, mean step {self.mean_step:.3g} s, "
+                f"largest {self.largest_step:.3g} s)")
+
+    def displacement(self, t) -> np.ndarray:
+        return self._evaluate(np.asarray(t, dtype=float), 0)
+
+    def velocity(self, t) -> np.ndarray:
+        return self._evaluate(np.asarray(t, dtype=float), 1)
+
+    def acceleration(self, t) -> np.ndarray:
+        return self._evaluate(np.asarray(t, dtype=float), 2)
+
+    def acceleration_zeros(self, t_end: float) -> np.ndarray:
+        return self._zeros(t_end)
+
+
+def integrate(M, C, K, x0, v0, output, t_end: float, integrator: Integrator | None = None) -> IntegratedResponse:
+    """Integrate M q'' + C q' + K q = 0 from (x0, v0) over [0, t_end] and read the output y = d . q.
+
+    Examples
+    --------
+    >>> r = integrate([[1.0]], [[0.0]], [[4 * np.pi**2]], [1.0], [0.0], [1.0], 2.0)
+    >>> bool(abs(r.displacement(1.0) - 1.0) < 1e-9)   # back where it started after one period
+    True
+    """
+    M, C, K, x0, v0, output = _system(M, C, K, x0, v0, output)
+    integrator = integrator or Integrator()
+    if not t_end > 0:
+        raise InputError(f"duration = {t_end!r} s, must be > 0")
+    n = M.shape[0]
+    Minv_K, Minv_C = np.linalg.solve(M, K), np.linalg.solve(M, C)
+    omega_max = np.sqrt(np.abs(scipy.linalg.eigvals(K, M)).max())
+    shortest = 2 * np.pi / omega_max if omega_max > 0 else t_end
+
+    def accel(x, v):
+        return -(Minv_K @ x + Minv_C @ v)
+
+    if integrator.method in Integrator.FIXED_STEP:
+        t, x, v, a = _fixed_step(accel, x0, v0, t_end, integrator)
+        spline = scipy.interpolate.CubicHermiteSpline(t, output @ v, output @ a)
+        position = scipy.interpolate.CubicHermiteSpline(t, output @ x, output @ v)
+        jerk_spline = spline.derivative(2)
+        accel_spline = spline.derivative()
+
+        def evaluate(times, order):
+            return position(times) if order == 0 else spline(times) if order == 1 else accel_spline(times)
+
+        def zeros(end):
+            roots = accel_spline.roots(extrapolate=False)
+            roots = np.unique(roots[np.isfinite(roots)])
+            # a zero of a piecewise quadratic at a knot can be reported twice, once per piece
+            roots = roots[np.concatenate([[True], np.diff(roots) > 1e-12 * max(end, 1.0)])] if roots.size else roots
+            keep = (roots > 0) & (roots <= end) & (np.abs(jerk_spline(roots)) > 0)
+            return roots[keep]
+
+        return IntegratedResponse(integrator, shortest, len(t) - 1, evaluate, zeros)
+
+    scale = max(np.abs(np.concatenate([x0, v0 / max(omega_max, 1e-300)])).max(), 1e-300)
+    atol = np.concatenate([np.full(n, integrator.atol * scale), np.full(n, integrator.atol * scale * omega_max)])
+    options = {} if integrator.step is None else {"max_step": integrator.step}
+    state_matrix = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
+    solution = scipy.integrate.solve_ivp(
+        lambda _, z: state_matrix @ z, (0.0, t_end), np.concatenate([x0, v0]),
+        method=integrator.method, rtol=integrator.rtol, atol=atol, dense_output=True, **options)
+    if not solution.success:
+        raise RuntimeError(f"time integration failed: {solution.message}")
+    dense = solution.sol
+
+    def evaluate(times, order):
+        z = dense(np.atleast_1d(times))
+        x, v = z[:n], z[n:]
+        values = output @ (x if order == 0 else v if order == 1 else -(Minv_K @ x + Minv_C @ v))
+        return values if np.ndim(times) else values[0]
+
+    def zeros(end):
+        return _bracketed_zeros(lambda times: evaluate(times, 2), min(end, t_end), shortest / _SAMPLES_PER_PERIOD)
+
+    steps = np.diff(solution.t)
+    return IntegratedResponse(integrator, shortest, len(steps), evaluate, zeros, float(steps.mean()),
+                              float(steps.max()))
+
+
+def _fixed_step(accel, x0, v0, t_end, integrator):
+    h = integrator.step
+    steps = int(np.ceil(t_end / h - 1e-9))
+    if steps > 2_000_000:
+        raise InputError(f"integrator step {h:g} s over {t_end:g} s means {steps} steps, more than 2e6")
+    n = x0.size
+    x = np.empty((n, steps + 1))
+    v = np.empty((n, steps + 1))
+    a = np.empty((n, steps + 1))
+    x[:, 0], v[:, 0] = x0, v0
+    a[:, 0] = accel(x0, v0)
+    if integrator.method == "newmark":
+        # Average acceleration: x1 = x0 + h v0 + h^2/4 (a0 + a1), v1 = v0 + h/2 (a0 + a1), a1 = accel(x1, v1);
+        # linear in a1, so a1 solves (I - h^2/4 J_x - h/2 J_v) a1 = accel(x0 + h v0 + h^2/4 a0, v0 + h/2 a0).
+        eye = np.eye(n)
+        Jx = np.column_stack([accel(e, np.zeros(n)) for e in eye])
+        Jv = np.column_stack([accel(np.zeros(n), e) for e in eye])
+        lu = scipy.linalg.lu_factor(eye - h**2 / 4 * Jx - h / 2 * Jv)
+        for k in range(steps):
+            xp = x[:, k] + h * v[:, k] + h**2 / 4 * a[:, k]
+            vp = v[:, k] + h / 2 * a[:, k]
+            a[:, k + 1] = scipy.linalg.lu_solve(lu, accel(xp, vp))
+            x[:, k + 1] = xp + h**2 / 4 * a[:, k + 1]
+            v[:, k + 1] = vp + h / 2 * a[:, k + 1]
+    else:
+        for k in range(steps):
+            xk, vk = x[:, k], v[:, k]
+            k1x, k1v = vk, accel(xk, vk)
+            k2x, k2v = vk + h / 2 * k1v, accel(xk + h / 2 * k1x, vk + h / 2 * k1v)
+            k3x, k3v = vk + h / 2 * k2v, accel(xk + h / 2 * k2x, vk + h / 2 * k2v)
+            k4x, k4v = vk + h * k3v, accel(xk + h * k3x, vk + h * k3v)
+            x[:, k + 1] = xk + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+            v[:, k + 1] = vk + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+            a[:, k + 1] = accel(x[:, k + 1], v[:, k + 1])
+    return h * np.arange(steps + 1), x, v, a

@@ -1,0 +1,269 @@
+"""A self-contained HTML report: sections of text, tables and figures, one file that needs no network.
+
+Figures are rendered once to PNG (embedded in the page as ``data:`` URIs) and SVG (written beside it under
+``figures/``); the page has no external style sheet, font or script. A tiny inline script marks
+``<body data-rendered="N" data-images="M">`` with the number of images that decoded (naturalWidth > 0) out of
+the number on the page, which is how the browser test checks what a reader sees.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> doc = HtmlDocument("Demo")
+>>> section = doc.section("Numbers")
+>>> section.paragraph("Two rows.")
+>>> _ = section.table(["x", "y"], [[1, 2.5], [2, 3.25]], caption="A table")
+>>> out = pathlib.Path(tempfile.mkdtemp())
+>>> path = doc.write(out, data={"x": [1, 2]})
+>>> "<table" in path.read_text(), (out / "results.json").exists()
+(True, True)
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+__all__ = ["Figure", "HtmlDocument", "Section", "Table", "format_number", "jsonable"]
+
+
+def jsonable(value: Any) -> Any:
+    """Numpy arrays and scalars, dataclasses, tuples and paths to plain JSON types; NaN and inf to None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> jsonable({"f": np.array([1.0, np.nan]), "k": (1, 2)})
+    {'f': [1.0, None], 'k': [1, 2]}
+    """
+    import math
+    from dataclasses import asdict, is_dataclass
+
+    import numpy as np
+
+    if is_dataclass(value) and not isinstance(value, type):
+        return jsonable(asdict(value))
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple | set):
+        return [jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return jsonable(value.item())
+    if isinstance(value, complex):
+        return {"real": jsonable(value.real), "imag": jsonable(value.imag)}
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def format_number(value: Any, digits: int = 5) -> str:
+    """A number for a table: ``digits`` significant figures, scientific for very small or large values.
+
+    Examples
+    --------
+    >>> format_number(75.98634), format_number(1.2e-13), format_number(None), format_number("PRB")
+    ('75.986', '1.2e-13', '–', 'PRB')
+    """
+    if value is None:
+        return "–"
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        try:
+            import numpy as np
+
+            if isinstance(value, np.generic):
+                return format_number(value.item(), digits)
+        except ImportError:  # pragma: no cover
+            pass
+        return str(value)
+    if isinstance(value, int):
+        return str(value)
+    if value != value:  # NaN
+        return "–"
+    magnitude = abs(value)
+    if magnitude != 0 and (magnitude < 1e-3 or magnitude >= 1e6):
+        return f"{value:.{max(digits - 1, 1)}g}".replace("e-0", "e-").replace("e+0", "e+")
+    return f"{value:.{digits}g}"
+
+
+_NUMERIC = re.compile(r"^[-+]?(\d[\d.]*|\.\d+)(e[-+]?\d+)?( ?%)?( ± [\d.e+-]+)?( \([-+][\d.]+ ?%\))?$")
+
+
+@dataclass
+class Table:
+    """Headers, rows of cells (numbers are formatted, strings kept), an optional caption and notes."""
+
+    headers: list[str]
+    rows: list[list[Any]]
+    caption: str = ""
+    notes: list[str] = field(default_factory=list)
+    digits: int = 5
+
+    def _cell(self, value) -> str:
+        text = format_number(value, self.digits)
+        numeric = not isinstance(value, str) or _NUMERIC.match(text) is not None
+        return f"<td class='n'>{html.escape(text)}</td>" if numeric else f"<td>{html.escape(text)}</td>"
+
+    def html(self) -> str:
+        head = "".join(f"<th>{html.escape(str(h))}</th>" for h in self.headers)
+        body = "\n".join("<tr>" + "".join(self._cell(c) for c in row) + "</tr>" for row in self.rows)
+        caption = f"<caption>{html.escape(self.caption)}</caption>" if self.caption else ""
+        notes = "".join(f"<p class='note'>{html.escape(n)}</p>" for n in self.notes)
+        return f"<table>{caption}<thead><tr>{head}</tr></thead><tbody>\n{body}\n</tbody></table>{notes}"
+
+
+@dataclass
+class Figure:
+    """A rendered matplotlib figure: PNG (embedded) and SVG (written to ``figures/NAME.svg``)."""
+
+    name: str
+    png: bytes
+    svg: bytes
+    caption: str = ""
+
+    @classmethod
+    def from_matplotlib(cls, fig, name: str, caption: str = "", dpi: int = 110) -> Figure:
+        import matplotlib.pyplot as plt
+
+        fig = getattr(fig, "figure", fig)  # an Axes gives its Figure
+        png, svg = io.BytesIO(), io.BytesIO()
+        fig.savefig(png, format="png", dpi=dpi)
+        fig.savefig(svg, format="svg")
+        plt.close(fig)
+        return cls(name, png.getvalue(), svg.getvalue(), caption)
+
+    def html(self) -> str:
+        data = base64.b64encode(self.png).decode("ascii")
+        caption = html.escape(self.caption)
+        return (f"<figure id='fig-{html.escape(self.name)}'><img alt='{caption or html.escape(self.name)}' "
+                f"src='data:image/png;base64,{data}'><figcaption>{caption} "
+                f"<a href='figures/{html.escape(self.name)}.svg'>(SVG)</a></figcaption></figure>")
+
+
+@dataclass
+class Section:
+    """A titled part of the report; blocks appear in the order they are added."""
+
+    title: str
+    blocks: list[Any] = field(default_factory=list)
+
+    def paragraph(self, text: str) -> None:
+        self.blocks.append(("p", text))
+
+    def items(self, items, title: str = "") -> None:
+        """A bulleted list (for assumptions, notes)."""
+        self.blocks.append(("ul", (title, [str(i) for i in items])))
+
+    def table(self, headers, rows, caption: str = "", notes=(), digits: int = 5) -> Table:
+        table = Table(list(headers), [list(r) for r in rows], caption, list(notes), digits)
+        self.blocks.append(table)
+        return table
+
+    def figure(self, fig, name: str, caption: str = "") -> Figure:
+        figure = Figure.from_matplotlib(fig, name, caption)
+        self.blocks.append(figure)
+        return figure
+
+    def preformatted(self, text: str) -> None:
+        self.blocks.append(("pre", text))
+
+    def html(self, anchor: str) -> str:
+        parts = [f"<section id='{anchor}'><h2>{html.escape(self.title)}</h2>"]
+        for block in self.blocks:
+            if isinstance(block, Table | Figure):
+                parts.append(block.html())
+            elif block[0] == "p":
+                parts.append(f"<p>{html.escape(block[1])}</p>")
+            elif block[0] == "pre":
+                parts.append(f"<pre>{html.escape(block[1])}</pre>")
+            else:
+                title, items = block[1]
+                head = f"<p class='list-title'>{html.escape(title)}</p>" if title else ""
+                parts.append(head + "<ul>" + "".join(f"<li>{html.escape(i)}</li>" for i in items) + "</ul>")
+        parts.append("</section>")
+        return "\n".join(parts)
+
+    @property
+    def figures(self) -> list[Figure]:
+        return [b for b in self.blocks if isinstance(b, Figure)]
+
+
+_STYLE = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; max-width: 1100px; margin: 2em auto;
+       padding: 0 1em; color: #222; line-height: 1.45; }
+h1 { font-size: 1.7em; margin-bottom: 0.2em; } h2 { border-bottom: 2px solid #ccd; padding-bottom: 0.2em;
+margin-top: 2em; } .subtitle { color: #555; margin-top: 0; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.88em; }
+th, td { border: 1px solid #bbc; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }
+th { background: #eef; } td.n { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+caption { caption-side: top; text-align: left; font-weight: 600; padding-bottom: 0.3em; }
+figure { margin: 1.2em 0; } img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.88em; color: #444; } .note { font-size: 0.85em; color: #555; margin: 0.2em 0; }
+pre { background: #f6f6f8; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
+nav ol { columns: 2; font-size: 0.92em; } .list-title { font-weight: 600; margin-bottom: 0; }
+"""
+
+_RENDER_CHECK = """
+<script>
+(function () {
+  function mark() {
+    var images = document.images, decoded = 0;
+    for (var i = 0; i < images.length; i++) { if (images[i].complete && images[i].naturalWidth > 0) decoded++; }
+    document.body.setAttribute("data-rendered", String(decoded));
+    document.body.setAttribute("data-images", String(images.length));
+    document.body.setAttribute("data-tables", String(document.getElementsByTagName("table").length));
+  }
+  if (document.readyState === "complete") { mark(); } else { window.addEventListener("load", mark); }
+})();
+</script>
+"""
+
+
+class HtmlDocument:
+    """Build a report section by section, then :meth:`write` it with its JSON results and figure files."""
+
+    def __init__(self, title: str, subtitle: str = ""):
+        self.title = title
+        self.subtitle = subtitle
+        self.sections: list[Section] = []
+
+    def section(self, title: str) -> Section:
+        section = Section(title)
+        self.sections.append(section)
+        return section
+
+    def html(self) -> str:
+        toc = "".join(f"<li><a href='#s{i + 1}'>{html.escape(s.title)}</a></li>"
+                      for i, s in enumerate(self.sections))
+        body = "\n".join(s.html(f"s{i + 1}") for i, s in enumerate(self.sections))
+        subtitle = f"<p class='subtitle'>{html.escape(self.subtitle)}</p>" if self.subtitle else ""
+        return (f"<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"
+                f"<meta name='viewport' content='width=device-width, initial-scale=1'>"
+                f"<title>{html.escape(self.title)}</title><style>{_STYLE}</style></head>\n"
+                f"<body data-rendered='0'>\n<h1>{html.escape(self.title)}</h1>{subtitle}\n"
+                f"<nav><ol>{toc}</ol></nav>\n{body}\n{_RENDER_CHECK}</body></html>\n")
+
+    @property
+    def figures(self) -> list[Figure]:
+        return [f for s in self.sections for f in s.figures]
+
+    def write(self, folder: str | Path, data: dict | None = None, name: str = "report.html") -> Path:
+        """Write ``name``, ``results.json`` (when ``data`` is given) and ``figures/*.svg|png`` into ``folder``."""
+        folder = Path(folder)
+        (folder / "figures").mkdir(parents=True, exist_ok=True)
+        for figure in self.figures:
+            (folder / "figures" / f"{figure.name}.svg").write_bytes(figure.svg)
+            (folder / "figures" / f"{figure.name}.png").write_bytes(figure.png)
+        if data is not None:
+            (folder / "results.json").write_text(json.dumps(jsonable(data), indent=2))
+        path = folder / name
+        path.write_text(self.html(), encoding="utf-8")
+        return path

@@ -1,0 +1,172 @@
+"""The HTML report: self-contained, complete, and rendered by a real headless browser the way a person sees it."""
+
+import base64
+import json
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flexdyn.cli import main
+from flexdyn.report import HtmlDocument, format_number, jsonable, versions
+
+ARTIFACTS = Path(__file__).resolve().parents[1] / "test-artifacts"
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+def chromium(which=shutil.which, candidates=("/usr/bin/chromium",), environ=os.environ) -> str:
+    """The browser, or skip; on CI (CI=true) a missing browser is a failure, not a skip."""
+    path = which("chromium") or next((c for c in candidates if Path(c).exists()), None)
+    if path is None:
+        if environ.get("CI", "").lower() == "true":
+            pytest.fail("CI=true but chromium is not installed: run ./setup.sh --test (apt-get install chromium)")
+        pytest.skip("chromium is not installed (./setup.sh --test installs it)")
+    return path
+
+
+def run_chromium(args, timeout=60) -> subprocess.CompletedProcess:
+    profile = tempfile.mkdtemp(prefix="flexdyn-chromium-")
+    try:
+        return subprocess.run([chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={profile}", *args],
+                              capture_output=True, text=True, timeout=timeout, check=False)
+    finally:
+        shutil.rmtree(profile, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def report_dir(tmp_path_factory):
+    """`flexdyn report` on the single-hinge lever with a measured record, as a user runs it."""
+    from flexdyn.identify import synthetic
+
+    folder = tmp_path_factory.mktemp("report")
+    record = synthetic.free_decay(80.2, 0.0088, fs=5000, duration=1.0, noise=0.01, seed=7)
+    csv = folder / "decay.csv"
+    np.savetxt(csv, np.column_stack([record.time, record.signal]), delimiter=",",
+               header="time [s],acceleration [m/s^2]", comments="")
+    out = folder / "out"
+    status = main(["report", "single-hinge-lever", "--measured", str(csv), "--out", str(out),
+                   "--elements-across-neck", "2", "--duration", "0.42", "--coarse-step", "1e-3"])
+    assert status == 0
+    return out
+
+
+def test_report_is_self_contained_and_complete(report_dir):
+    html = (report_dir / "report.html").read_text()
+    # no network needed: every image is a data: URI, no external script, style sheet or font
+    sources = re.findall(r"<img[^>]*src='([^']*)'", html)
+    assert len(sources) >= 7 and all(s.startswith("data:image/png;base64,") for s in sources)
+    assert not re.search(r"(src|href)=['\"]https?://", html)
+    assert "<link" not in html and "@import" not in html
+    # every embedded PNG decodes to a PNG (signature) of a real size
+    for source in sources:
+        data = base64.b64decode(source.split(",", 1)[1])
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+    for heading in ("The mechanism", "Hinge stiffness by every model", "Natural frequencies and mode shapes",
+                    "Damped free responses", "Dynamic comparison per period", "Identification from measurement",
+                    "Every assumption", "Versions"):
+        assert heading in html, heading
+    # the hinge table lists every closed form of the library for the circular notch, and the quadrature
+    from flexdyn.hinges import applicable_models
+
+    for model in applicable_models("circular"):
+        assert f"{model} (N m/rad)" in html
+    assert "Newmark" in html and "DOP853" in html and "FE transient" in html
+    assert "plane stress" in html.lower() and "plane strain" in html.lower()
+
+
+def test_report_json_has_every_result(report_dir):
+    data = json.loads((report_dir / "results.json").read_text())
+    mode = data["modes"][0]
+    assert {"prb", "prb_compliance", "fem", "fem_plane_strain", "measured"} <= set(mode)
+    assert mode["measured"]["damping_ratio"] == pytest.approx(0.0088, rel=0.05)
+    assert data["versions"]["flexdyn"] and data["versions"]["numpy"] == np.__version__
+    assert data["hinges"]["stiffness"]["H1"]["quadrature"] > 0
+    assert data["identification"][0]["modes"][0]["damping_ratio_std"] > 0
+    periods = data["periods"]
+    assert {p["integrator"].split()[0] for p in periods} >= {"scipy", "Newmark"}
+    assert (report_dir / "figures" / "mechanism.svg").exists()
+
+
+def test_report_renders_in_a_real_browser_with_figures_and_tables(report_dir):
+    """Open the report in headless chromium: every image decoded, tables present, and a screenshot kept."""
+    page = (report_dir / "report.html").resolve().as_uri()
+    dom = run_chromium(["--virtual-time-budget=10000", "--dump-dom", page])
+    assert dom.returncode == 0, dom.stderr[-2000:]
+    body = re.search(r"<body([^>]*)>", dom.stdout)
+    assert body, dom.stdout[:500]
+    attributes = dict(re.findall(r'([\w-]+)="([^"]*)"', body.group(1)))
+    images = int(attributes["data-images"])
+    assert images >= 7
+    assert int(attributes["data-rendered"]) == images  # every figure decoded (naturalWidth > 0)
+    assert int(attributes["data-tables"]) >= 8
+    ARTIFACTS.mkdir(exist_ok=True)
+    shot = ARTIFACTS / "report-single-hinge-lever.png"
+    shot.unlink(missing_ok=True)
+    capture = run_chromium(["--window-size=1200,3000", "--hide-scrollbars", f"--screenshot={shot}", page])
+    assert capture.returncode == 0, capture.stderr[-2000:]
+    assert shot.exists() and shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)
+    assert pixels.shape[:2] == (3000, 1200)
+    # not a blank page: a good share of the pixels is not white (text, tables, the mechanism figure)
+    assert np.mean(pixels[..., :3].mean(axis=2) < 0.9) > 0.03
+
+
+def test_a_broken_image_is_detected_by_the_render_check(tmp_path):
+    # The check is not vacuous: an image that cannot be decoded is not counted.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    doc = HtmlDocument("check")
+    section = doc.section("figures")
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    section.figure(fig, "good", "a line")
+    bad = section.figure(plt.subplots()[0], "bad", "corrupted")
+    bad.png = b"not a png"
+    path = doc.write(tmp_path)
+    dom = run_chromium(["--virtual-time-budget=5000", "--dump-dom", path.resolve().as_uri()])
+    attributes = dict(re.findall(r'([\w-]+)="([^"]*)"', re.search(r"<body([^>]*)>", dom.stdout).group(1)))
+    assert attributes["data-images"] == "2" and attributes["data-rendered"] == "1"
+
+
+def test_html_escapes_text_and_formats_numbers(tmp_path):
+    doc = HtmlDocument("a <b> & c")
+    section = doc.section("s")
+    section.paragraph("x < y & <script>alert(1)</script>")
+    section.table(["k", "value"], [["tiny", 1.2e-13], ["nan", float("nan")], ["big", 2.5e7]])
+    html = doc.html()
+    assert "<script>alert" not in html and "&lt;script&gt;" in html
+    assert "1.2e-13" in html and "2.5e+7" in html and "–" in html
+    assert format_number(75.98634) == "75.986"
+
+
+def test_jsonable_and_versions():
+    data = jsonable({"a": np.float64(1.5), "b": np.array([1, 2]), "c": (np.nan, 3), "d": Path("x")})
+    assert json.dumps(data) == '{"a": 1.5, "b": [1, 2], "c": [null, 3], "d": "x"}'
+    found = versions()
+    assert {"flexdyn", "numpy", "scipy", "matplotlib", "scikit-fem", "gmsh", "python"} <= set(found)
+
+
+def test_cli_report_needs_out_and_rejects_bad_input(tmp_path, capsys):
+    assert main(["report", "single-hinge-lever"]) == 2
+    assert main(["report", "no-such-example", "--out", str(tmp_path / "r")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()  # nothing half-written
+
+
+def test_a_missing_browser_fails_on_ci_and_skips_elsewhere(tmp_path):
+    nowhere = {"which": lambda name: None, "candidates": (str(tmp_path / "no-chromium"),)}
+    with pytest.raises(pytest.fail.Exception, match="CI=true"):
+        chromium(**nowhere, environ={"CI": "true"})
+    with pytest.raises(pytest.skip.Exception):
+        chromium(**nowhere, environ={})
