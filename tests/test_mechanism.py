@@ -353,7 +353,7 @@ RULES = [
     (lambda d: d.update(body={"name": "x"}), ["m.toml: body must be an array of tables: write [[body]]"]),
     (lambda d: d["hinge"][0].pop("name"), ["hinge #1: name is required"]),
     (lambda d: d["body"][0].update(fixed="yes"),
-     ["body 'ground' (body #1): fixed = yes, expected true or false"]),
+     ["body 'ground' (body #1): fixed = \"yes\", expected true or false"]),
     (lambda d: d["plate"].update(thickness="-1 mm"), ["[plate]: thickness = -1 mm, must be > 0"]),
     (lambda d: d.update(hinge_model="beam"), ["hinge_model = beam, must be one of 'prb' or 'compliance'"]),
     (lambda d: d.update(length_unit="kg"), ["length_unit = 'kg' is not a unit of length"]),

@@ -32,6 +32,9 @@ def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -
         "damping": model.damping,
         "assumptions": list(model.assumptions),
     }
+    if hinge_model is not None and model.hinge_model == "lumped":
+        data["assumptions"].append(f"--hinge-model {hinge_model} does not apply: a [lumped] description has no "
+                                   "drawn hinges, so its lumped model was used")
     if model.dof == 1:
         eq = prb.equivalent(model)
         data.update(eq.to_dict())
@@ -72,15 +75,18 @@ def _print(data: dict) -> None:
         console.print(f"K_eq = {data['K_eq']:.6g} {unit_k}   J_eq = {data['J_eq']:.6g} {unit_j}   about "
                       f"{escape(data['coordinate'])};  f_n = {data['natural_frequency']:.5g} Hz")
         kt = Table(title="K_eq = sum K_i (d theta_i/dq)^2", show_edge=False)
-        for c in ("element", "K_i", "d theta_i/dq", "coefficient", "contribution", "share"):
+        q_unit = data["unit"]
+        for c in ("element", "K_i", "d theta_i/dq", "coefficient", f"contribution ({unit_k})", "share"):
             kt.add_column(c, justify="right")
         for name, part in data["K_eq_breakdown"].items():
-            kt.add_row(escape(name), f"{part['stiffness']:.6g}", f"{part['ratio']:.5g}", f"{part['coefficient']:.5g}",
-                       f"{part['contribution']:.6g}", f"{100 * part['contribution'] / data['K_eq']:.1f} %")
+            own = ("N/m", "m") if name.startswith("actuator ") else ("N m/rad", "rad")
+            kt.add_row(escape(name), f"{part['stiffness']:.6g} {own[0]}", f"{part['ratio']:.5g} {own[1]}/{q_unit}",
+                       f"{part['coefficient']:.5g}", f"{part['contribution']:.6g}",
+                       f"{100 * part['contribution'] / data['K_eq']:.1f} %")
         console.print(kt)
         jt = Table(title="J_eq breakdown", show_edge=False)
         jt.add_column("element")
-        jt.add_column("contribution", justify="right")
+        jt.add_column(f"contribution ({unit_j})", justify="right")
         jt.add_column("share", justify="right")
         for name, value in data["J_eq_breakdown"].items():
             jt.add_row(escape(name), f"{value:.6g}", f"{100 * value / data['J_eq']:.1f} %")
@@ -155,6 +161,11 @@ def register(app: typer.Typer) -> None:
 
         if hinge_model is not None and hinge_model not in ("prb", "compliance"):
             raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
+        if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
+            raise InputError(f"--safety-factor {safety_factor:g}: must be a finite number >= 1 (allowable stress = "
+                             "yield strength / safety factor)")
+        if out is not None and out.exists() and not out.is_dir():
+            raise InputError(f"--out {out}: exists and is not a folder")  # before the work, not after
         mech = load(file, hinge_model=hinge_model)
         data, model, modes = analysis(mech, hinge_model, safety_factor)
         if out is not None:

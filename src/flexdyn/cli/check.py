@@ -63,10 +63,16 @@ def register(app: typer.Typer) -> None:
             console.print("ports: " + ", ".join(p.name for p in mech.ports))
 
     @app.command()
-    def examples() -> None:
+    def examples(
+        json: bool = typer.Option(False, "--json", help="Print the list as JSON (name, title, file)."),
+    ) -> None:
         """List the shipped mechanism descriptions (use their names wherever a FILE is asked for)."""
         from ..mechanism import EXAMPLES, example_path, load_example
 
+        if json:
+            print_json([{"name": name, "title": load_example(name).name, "file": str(example_path(name))}
+                        for name in EXAMPLES])
+            return
         table = Table("name", "description", "file", title="Shipped examples")
         for name in EXAMPLES:
             table.add_row(name, load_example(name).name, str(example_path(name)))

@@ -37,6 +37,9 @@ __all__ = ["hinge_report", "register"]
 
 _GEOMETRY_OPTIONS = ("R", "t", "l", "r", "a", "c", "H")
 _DEFAULT_MATERIAL = "AISI 1045"
+# Above this t/l the beam models (all of them) lose their footing: shear and the end blocks' flexibility are no
+# longer small corrections. The seed paper's hinge has t/l = 0.06.
+_SLENDER_LIMIT = 0.5
 
 
 def _material(name, E, nu, yield_strength) -> tuple[Material, list[str]]:
@@ -139,6 +142,12 @@ def hinge_report(profile_type: str, geometry: dict, b, *, material_name=None, E=
 
     assumptions = list(result.assumptions) + notes + [kt.describe(), allowable_note,
                                                      "strength: linear theory, small rotations"]
+    aspect = float(profile.t) / float(profile.length)
+    if aspect > _SLENDER_LIMIT:
+        assumptions.append(f"warning: not a slender beam: the neck thickness t = {profile.t * 1e3:.6g} mm is "
+                           f"{aspect:.3g} times the hinge length l = {profile.length * 1e3:.6g} mm (beam theory "
+                           f"wants t/l well below {_SLENDER_LIMIT:g}); every model here is a beam model, check "
+                           "with the FE model")
     return {
         "profile": {"type": key, **params, "b": b, "length": float(profile.length), "height": float(profile.height)},
         "material": {"name": chosen.name, "E": chosen.E, "nu": chosen.nu, "yield_strength": chosen.yield_strength,

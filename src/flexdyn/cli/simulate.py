@@ -27,6 +27,9 @@ from ._common import console, print_json
 
 __all__ = ["parse_excitation", "read_signal", "register"]
 
+#: Most output times one run takes: the exact response keeps a few complex arrays of (state modes x samples).
+MAX_SAMPLES = 10_000_000
+
 _KINDS = {"step": 1, "pulse": 2, "harmonic": 2, "initial-displacement": 1, "initial-velocity": 1, "file": 1}
 
 
@@ -35,6 +38,9 @@ def read_signal(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"signal file {path}: is not a UTF-8 text file ({error.reason} at byte {error.start})") \
+            from None
     except OSError as error:
         raise InputError(f"signal file {path}: cannot be read ({error.strerror})") from None
     rows = []
@@ -50,6 +56,14 @@ def read_signal(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     if len(rows) < 2:
         raise InputError(f"signal file {path}: needs at least two samples")
     data = np.array(rows)
+    if not np.all(np.isfinite(data)):
+        raise InputError(f"signal file {path}: sample {int(np.argmin(np.all(np.isfinite(data), axis=1))) + 1} is "
+                         "not a finite number (nan or inf)")
+    steps = np.diff(data[:, 0])
+    if not np.all(steps > 0):
+        k = int(np.argmin(steps > 0))
+        raise InputError(f"signal file {path}: times must increase strictly; sample {k + 2} "
+                         f"(t = {data[k + 1, 0]:g} s) follows t = {data[k, 0]:g} s")
     return data[:, 0], data[:, 1]
 
 
@@ -91,6 +105,24 @@ def parse_excitation(spec: str, units: dict[str, str]):
                       start=start)
 
 
+def _sampling_warnings(model, excitations, total: float, samples: int) -> list[str]:
+    """What the sampled peaks may miss: output times too sparse for the first mode or for a harmonic force."""
+    from .. import prb
+
+    dt = total / (samples - 1)
+    warnings = []
+    f1 = float(prb.modal(model, n_modes=1).frequencies[0])
+    if f1 > 0 and dt > 0.1 / f1:
+        warnings.append(f"output every {dt:.3g} s, coarser than a tenth of the first period ({1 / f1:.3g} s): the "
+                        "response is exact at the output times, but the peaks (max |x|, |v|, |a|) fall between "
+                        "them; raise --samples or shorten --duration")
+    for e in excitations:
+        if e.kind == "harmonic" and dt > 0.25 / e.frequency:
+            warnings.append(f"harmonic force at {e.frequency:g} Hz sampled every {dt:.3g} s, fewer than 4 samples "
+                            "per period: the printed peaks under-estimate the response; raise --samples")
+    return warnings
+
+
 def _summary(results: dict) -> list[dict]:
     rows = []
     for label, r in results.items():
@@ -125,6 +157,11 @@ def register(app: typer.Typer) -> None:
             raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
         if samples < 2:
             raise InputError(f"--samples {samples}: need at least 2")
+        if samples > MAX_SAMPLES:
+            raise InputError(f"--samples {samples}: at most {MAX_SAMPLES} in one run (memory); simulate a shorter "
+                             "--duration or fewer samples")
+        if out is not None and out.exists() and not out.is_dir():
+            raise InputError(f"--out {out}: exists and is not a folder")  # before the work, not after
         mech = load(file, hinge_model=hinge_model)
         model = prb.build(mech, hinge_model=hinge_model)
         excitations = [parse_excitation(s, model.port_units) for s in excite]
@@ -137,13 +174,28 @@ def register(app: typer.Typer) -> None:
             total = float(to_si(duration, "s", name="--duration"))
             if not total > 0:
                 raise InputError(f"--duration {duration!r}: must be > 0")
+        for spec, e in zip(excite, excitations, strict=True):
+            begin = float(e.samples[0][0]) if e.kind == "signal" else e.start
+            if not e.is_initial and begin >= total:
+                raise InputError(f"--excite {spec!r}: starts at {begin:g} s, not "
+                                 f"before the end of the simulated time ({total:.6g} s); give a longer --duration")
         t = np.linspace(0.0, total, samples)
-        results = {"linear": prb.response(model, excitations, t)}
+        warnings = _sampling_warnings(model, excitations, total, samples)
+        if hinge_model is not None and model.hinge_model == "lumped":
+            warnings.append(f"--hinge-model {hinge_model} does not apply: a [lumped] description has no drawn "
+                            "hinges, so its lumped model was used")
+        try:
+            results = {"linear": prb.response(model, excitations, t)}
+        except MemoryError:
+            raise InputError(f"--samples {samples}: not enough memory for {samples} output times of a "
+                             f"{model.dof}-DOF model; use fewer samples") from None
         if nonlinear:
             results["nonlinear"] = prb.simulate_nonlinear(model, excitations, t)
         data = {"mechanism": mech.name, "hinge_model": model.hinge_model, "duration": total,
-                "samples": samples, "excitations": [e.describe() for e in excitations],
-                "methods": {k: r.method for k, r in results.items()}, "channels": _summary(results)}
+                "samples": samples,
+                "excitations": [e.describe(model.port_units[e.port]) for e in excitations],
+                "methods": {k: r.method for k, r in results.items()}, "channels": _summary(results),
+                "warnings": warnings}
         if nonlinear:
             lin, non = results["linear"], results["nonlinear"]
             data["nonlinear_vs_linear"] = {
@@ -175,6 +227,8 @@ def register(app: typer.Typer) -> None:
                       f"{samples} samples")
         for label, method in data["methods"].items():
             console.print(f"  {label}: {escape(method)}")
+        for warning in warnings:
+            console.print(f"  [bold]warning[/bold]: {escape(warning)}")
         table = Table(show_edge=False)
         for c in ("model", "channel", "max |x|", "max |v|", "max |a|", "x(end)"):
             table.add_column(c, justify="right")

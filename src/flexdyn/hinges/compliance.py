@@ -280,6 +280,13 @@ def _materials(profile, E, b, nu, modulus):
     b = _positive("b", b)
     nu_value, defaulted = _poisson(nu)
     modulus = _modulus_name(modulus)
+    shapes = {"geometry": profile.shape, "E": np.shape(E), "b": np.shape(b), "nu": np.shape(nu_value)}
+    try:
+        np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        shown = ", ".join(f"{k} {v}" for k, v in shapes.items() if v != ())
+        raise InputError(f"hinge arrays do not broadcast together: shapes {shown} (numpy broadcasting rules)") \
+            from None
     E_in = E if modulus == "plane-stress" else E / (1.0 - np.asarray(nu_value) ** 2)
     G = E / (2.0 * (1.0 + np.asarray(nu_value)))
     return E, b, nu_value, defaulted, modulus, E_in, G

@@ -114,10 +114,13 @@ def _allowable(value):
 def max_stress(profile: Profile, b, moment, kt_model: str = "roark"):
     """Peak bending stress at the neck, K_t 6 M / (b t^2), Pa (signed like ``moment``)."""
     b = np.asarray(b, float)
-    if not np.all(b > 0):
-        raise InputError(f"hinge b = {b!r}, must be > 0")
+    if not np.all((b > 0) & np.isfinite(b)):
+        raise InputError(f"hinge b = {b!r}, must be > 0 and finite")
+    moment_array = np.asarray(moment, float)
+    if not np.all(np.isfinite(moment_array)):
+        raise InputError(f"hinge moment = {moment!r} N m, must be finite")
     kt = stress_concentration(profile, kt_model).kt
-    return kt * 6.0 * np.asarray(moment, float) / (b * np.asarray(profile.t, float) ** 2)
+    return kt * 6.0 * moment_array / (b * np.asarray(profile.t, float) ** 2)
 
 
 def moment_limit(profile: Profile, b, allowable, kt_model: str = "roark"):

@@ -290,7 +290,10 @@ def _messages(error: ValidationError, data: Mapping) -> list[str]:
         elif kind == "list_type" and not labels and field in schema.ARRAY_TABLES:
             text = f"{field} must be an array of tables: write [[{field}]], not [{field}]"
         elif kind in _TYPE_WORDS:
-            text = f"{field} = {schema.show(err['input'])}, {_TYPE_WORDS[kind]}"
+            # A string where another type belongs is shown quoted, as written in TOML: fixed = "yes".
+            given = err["input"]
+            shown = f'"{given}"' if isinstance(given, str) else schema.show(given)
+            text = f"{field} = {shown}, {_TYPE_WORDS[kind]}"
         else:
             text = f"{field}: {err['msg']}"
         messages.append(": ".join([*labels, text]))

@@ -232,7 +232,8 @@ def _name(value: Any, info: ValidationInfo) -> str:
 
 def _between(value: Any, info: ValidationInfo) -> tuple[str, str]:
     if not isinstance(value, list | tuple) or len(value) != 2 or not all(isinstance(v, str) for v in value):
-        _fail(f"between = {show(value)}, expected the names of two bodies [\"a\", \"b\"]")
+        shown = f'"{value}"' if isinstance(value, str) else show(value)
+        _fail(f"between = {shown}, expected the names of two bodies [\"a\", \"b\"]")
     if value[0] == value[1]:
         _fail(f"between = {show(value)}, a hinge joins two different bodies")
     return (value[0], value[1])
@@ -242,7 +243,8 @@ def _modal(value: Any, info: ValidationInfo) -> tuple[float, ...]:
     if isinstance(value, int | float) and not isinstance(value, bool):
         value = [value]
     if not isinstance(value, list | tuple) or not value:
-        _fail(f"modal = {show(value)}, expected a list of damping ratios like [0.0088]")
+        shown = f'"{value}"' if isinstance(value, str) else show(value)
+        _fail(f"modal = {shown}, expected a list of damping ratios like [0.0088]")
     ratios = []
     for i, z in enumerate(value):
         ratio = _si_scalar(z, "", f"modal ratio #{i + 1}")

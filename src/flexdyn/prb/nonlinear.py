@@ -286,6 +286,8 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
     Initial displacements use the linear static shape, projected onto the joint constraints (so the port starts
     at the requested value to first order in the amplitude). Returns port displacement, velocity and
     acceleration along the port directions, and the largest constraint violation in the ``method`` string.
+    ``atol`` applies to the coordinates (m, rad); the velocities get ``atol`` times the highest natural angular
+    frequency of the linear model.
     """
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or len(t) < 1 or t[0] < 0 or np.any(np.diff(t) <= 0):
@@ -319,6 +321,10 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
     states = np.zeros((2 * n, len(t)))
     states[:, t == 0.0] = y[:, None]
     highest = np.sqrt(max(scipy.linalg.eigvalsh(model.K, model.M).max(), 1.0)) / (2 * np.pi)
+    # atol is a length (or angle); velocities get it times the highest angular frequency, the same accuracy in
+    # position terms. A velocity tolerance of atol itself sits at the round-off noise of stiff mechanisms (the
+    # bridge amplifier's 7 kHz actuator mode) and made the step control crawl, 50 to 100 times slower.
+    tolerances = np.concatenate([np.full(n, atol), np.full(n, atol * 2 * np.pi * highest)])
     for lo, hi in itertools.pairwise(edges):
         if hi <= lo:
             continue
@@ -326,7 +332,7 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
         t_eval = t[inside]
         if not (t_eval.size and t_eval[-1] == hi):
             t_eval = np.append(t_eval, hi)
-        sol = scipy.integrate.solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=rtol, atol=atol,
+        sol = scipy.integrate.solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=rtol, atol=tolerances,
                                         t_eval=t_eval, max_step=0.1 / highest)
         if not sol.success:
             raise InputError(f"nonlinear simulation failed at t = {sol.t[-1]:g} s: {sol.message}")

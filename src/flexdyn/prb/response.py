@@ -80,10 +80,10 @@ class Excitation:
             ts, fs = (np.asarray(a, dtype=float) for a in self.samples)
             if ts.ndim != 1 or ts.shape != fs.shape or len(ts) < 2:
                 raise InputError(f"signal at '{self.port}': need two equal columns of at least 2 samples")
-            if not np.all(np.diff(ts) > 0):
-                raise InputError(f"signal at '{self.port}': sample times must increase strictly")
             if not (np.all(np.isfinite(ts)) and np.all(np.isfinite(fs))):
                 raise InputError(f"signal at '{self.port}': samples must be finite numbers")
+            if not np.all(np.diff(ts) > 0):
+                raise InputError(f"signal at '{self.port}': sample times must increase strictly")
 
     @property
     def is_initial(self) -> bool:
@@ -104,14 +104,22 @@ class Excitation:
             return np.where((t >= ts[0]) & (t <= ts[-1]), np.interp(t, ts, fs), 0.0)
         return np.zeros_like(t)
 
-    def describe(self) -> str:
+    def describe(self, unit: str = "m") -> str:
+        """One line with units; ``unit`` is the port's ("m", or "rad" on a rotational channel)."""
+        force = "N m" if unit == "rad" else "N"
         if self.kind == "pulse":
-            return f"pulse {self.amplitude:g} for {self.duration:g} s at '{self.port}'"
-        if self.kind == "harmonic":
-            return f"harmonic {self.amplitude:g} at {self.frequency:g} Hz at '{self.port}'"
-        if self.kind == "signal":
-            return f"sampled signal ({len(self.samples[0])} samples) at '{self.port}'"
-        return f"{self.kind} {self.amplitude:g} at '{self.port}'"
+            text = f"pulse {self.amplitude:g} {force} for {self.duration:g} s"
+        elif self.kind == "harmonic":
+            text = f"harmonic {self.amplitude:g} {force} at {self.frequency:g} Hz"
+        elif self.kind == "signal":
+            return f"sampled signal ({len(self.samples[0])} samples, {force}) at '{self.port}'"
+        elif self.kind == "initial-displacement":
+            return f"initial displacement {self.amplitude:g} {unit} at '{self.port}'"
+        elif self.kind == "initial-velocity":
+            return f"initial velocity {self.amplitude:g} {unit}/s at '{self.port}'"
+        else:
+            text = f"step {self.amplitude:g} {force}"
+        return text + (f" from {self.start:g} s" if self.start else "") + f" at '{self.port}'"
 
 
 def initial_state(model, excitations) -> np.ndarray:
@@ -272,5 +280,6 @@ def response(model, excitations, t, channels: list[str] | None = None) -> TimeRe
         acceleration={c: r @ a for c, r in rows.items()}, units={c: model.port_units[c] for c in channels},
         model=model.hinge_model,
         method="exact: modal superposition of the state-space modes (closed forms per mode)",
-        assumptions=(*model.assumptions, *(f"excitation: {e.describe()}" for e in excitations)),
+        assumptions=(*model.assumptions,
+                     *(f"excitation: {e.describe(model.port_units.get(e.port, 'm'))}" for e in excitations)),
     )

@@ -3,8 +3,10 @@
 With ``G = A K^-1 A^T`` the port compliance matrix (``A`` the port rows), the stiffness at port p with every
 other port free is ``1 / G_pp`` and the displacement amplification from input i to output o is ``G_oi / G_ii``.
 Hinge stresses: the bending moment at the neck centre (``K theta`` for the PRB; from the element forces for the
-compliance model, with the axial force) through the hinge library's stress function. The stroke at a port is
-the displacement there when the first hinge reaches its allowable stress ``yield / safety_factor``.
+compliance model, with the axial force) through the hinge library's stress function; in the compliance model
+also the nominal beam stress along the hinge, where the shear force makes the moment vary (an S-bent hinge).
+The stroke at a port is the displacement there when the first hinge reaches its allowable stress
+``yield / safety_factor``.
 
 Examples
 --------
@@ -44,8 +46,9 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
         ``force`` at ``input_port`` for the hinge rotations and stresses, and ``details["displacements"]`` gives
         every port's displacement under it. Stiffness, amplification and stroke stay single-port quantities.
     """
-    if not safety_factor > 0:
-        raise InputError(f"safety factor = {safety_factor}, must be > 0")
+    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
+        raise InputError(f"safety factor = {safety_factor:g}, must be a finite number >= 1 (allowable stress = "
+                         "yield strength / safety factor)")
     mech = model.mechanism
     ports = list(model.ports)
     if not ports:
@@ -123,7 +126,19 @@ def _stress(model, name: str, q: np.ndarray) -> float | None:
     if hinge.profile is None or mech.material.yield_strength is None:
         return None
     moment, axial = _loads(model, name, q)
-    return hinge_stress(hinge.profile, moment, axial, mech.thickness)
+    at_neck = hinge_stress(hinge.profile, moment, axial, mech.thickness)
+    if model.hinge_model != "compliance":
+        return at_neck
+    # A hinge guided at both ends (parallelogram, clamped-clamped) bends in an S: the moment vanishes at the neck
+    # centre and peaks towards the ends, where the section is thicker. Beam stress along the hinge, M(x) =
+    # M_c - F_y x (x from the neck centre towards the free end), nominal (K_t belongs to the neck).
+    _, K_e, length = model.hinge_elements[name]
+    fy = float((K_e @ (model.hinge_elements[name][0] @ q))[1])
+    x = np.linspace(-length / 2, length / 2, 201)
+    h = np.asarray(hinge.profile.thickness(x), dtype=float)
+    b = mech.thickness
+    along = np.abs(moment - fy * x) * 6.0 / (b * h**2) + abs(axial) / (b * h)
+    return float(max(at_neck, along.max()))
 
 
 def _allowable_rotations(model, allowable: dict[str, float]) -> dict[str, float]:
