@@ -82,7 +82,7 @@ def test_table_output_shows_models_and_strength(capsys):
     (["leaf", "--l", "5 mm", "--t", "0.5 mm", "--b", "5 mm", "--model", "wu-zhou"], "does not apply"),
     (["circular", "--R", "4.7 mm", "--b", "10 mm"], "needs --t"),
     (["circular", "--R", "4.7 mm", "--t", "-0.6 mm", "--b", "10 mm"], "must be > 0"),
-    (["circular", "--R", "4.7 kg", "--t", "0.6 mm", "--b", "10 mm"], "dimension of mass"),
+    (["circular", "--R", "4.7 kg", "--t", "0.6 mm", "--b", "10 mm"], "is a mass"),
     (["parabolic", "--l", "5 mm", "--t", "2 mm", "--H", "2 mm", "--b", "5 mm"], "H must exceed"),
     (["circular", "--R", "4.7 mm", "--t", "0.6 mm"], "missing --b"),
     ([*SEED, "--l", "3 mm"], "does not apply"),

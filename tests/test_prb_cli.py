@@ -63,7 +63,7 @@ def test_simulate_signal_file_and_nonlinear(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["simulate", "single-hinge-lever", "--excite", "pulse:nope:1 N:1 ms"], "no port 'nope'"),
-    (["simulate", "single-hinge-lever", "--excite", "pulse:tip:1 kg:1 ms"], "dimension of mass"),
+    (["simulate", "single-hinge-lever", "--excite", "pulse:tip:1 kg:1 ms"], "is a mass"),
     (["simulate", "single-hinge-lever", "--excite", "kick:tip:1 N"], "unknown kind"),
     (["simulate", "single-hinge-lever", "--excite", "pulse:tip:1 N"], "pulse takes 2"),
     (["analyze", "paper-lumped", "--hinge-model", "beam"], "--hinge-model"),

@@ -12,10 +12,12 @@ Examples
 205000000000.0
 >>> to_si(0.29, "")
 0.29
+>>> to_si("0.0047", "m")
+0.0047
 >>> to_si("4.7 kg", "m", name="R")
 Traceback (most recent call last):
 ...
-flexdyn.errors.InputError: R = '4.7 kg' has the dimension of mass, expected a length (unit like m)
+flexdyn.errors.InputError: R = '4.7 kg' is a mass, expected a length (unit like m)
 """
 
 from __future__ import annotations
@@ -39,28 +41,41 @@ def registry() -> pint.UnitRegistry:
     return ureg
 
 
+# What each dimension is called in messages, keyed by an SI unit of that dimension.
 _DIMENSION_WORDS = {
-    "[length]": "a length",
-    "[mass]": "mass",
-    "[time]": "time",
+    "m": "a length",
+    "kg": "a mass",
+    "s": "a time",
     "": "a dimensionless number",
-    "[mass] / [length] / [time] ** 2": "a pressure or modulus",
-    "[length] ** 2 * [mass]": "a moment of inertia",
-    "[length] ** 2 * [mass] / [time] ** 2": "an energy or torque",
-    "[mass] / [length] ** 3": "a density",
-    "[length] * [mass] / [time] ** 2": "a force",
-    "1 / [time]": "a frequency",
+    "Pa": "a pressure or modulus",
+    "N": "a force",
+    "N m": "a moment, torque or energy",
+    "kg m^2": "a moment of inertia",
+    "kg/m^3": "a density",
+    "Hz": "a frequency",
+    "m/s": "a velocity",
+    "m/s^2": "an acceleration",
+    "N/m": "a stiffness",
+    "N m s": "a rotational damping coefficient",
+    "N s/m": "a damping coefficient",
+    "m^2": "an area",
 }
 
 
+@functools.cache
+def _dimension_names() -> dict:
+    ureg = registry()
+    return {
+        (ureg.Unit(unit.replace("^", "**")) if unit else ureg.dimensionless).dimensionality: words
+        for unit, words in _DIMENSION_WORDS.items()
+    }
+
+
 def _describe(dimensionality: Any) -> str:
-    key = str(dimensionality)
-    if key in _DIMENSION_WORDS:
-        return _DIMENSION_WORDS[key]
-    return f"dimension {key}"
+    return _dimension_names().get(dimensionality, f"the dimension {dimensionality}")
 
 
-def _scalar_to_si(value: Any, unit: pint.Unit, name: str) -> float:
+def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
     ureg = registry()
     if isinstance(value, bool):
         raise InputError(f"{name} = {value!r} is not a number")
@@ -74,6 +89,11 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str) -> float:
             if not text:
                 raise InputError(f"{name} is empty, expected a number with a unit like {unit:~}")
             try:
+                # A bare number is SI, whether it comes as a number (TOML) or as text (a command-line option).
+                return _finite(float(text), value, name)
+            except ValueError:
+                pass
+            try:
                 quantity = ureg.Quantity(text)
             except Exception as error:  # pint raises several unrelated types for bad text
                 raise InputError(f"{name} = {value!r} is not a quantity pint understands ({error})") from None
@@ -82,13 +102,16 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str) -> float:
         if not isinstance(quantity, pint.Quantity):
             quantity = ureg.Quantity(float(quantity), "")
         if quantity.dimensionality != unit.dimensionality:
+            example = f"unit like {shown}" if shown else "no unit"
             raise InputError(
-                f"{name} = {value!r} has the dimension of {_describe(quantity.dimensionality).removeprefix('a ')}"
-                f", expected {_describe(unit.dimensionality)} (unit like {unit:~P})".replace(
-                    "(unit like )", "(no unit)"
-                )
+                f"{name} = {value!r} is {_describe(quantity.dimensionality)}, "
+                f"expected {_describe(unit.dimensionality)} ({example})"
             )
         magnitude = float(quantity.to(unit).magnitude)
+    return _finite(magnitude, value, name)
+
+
+def _finite(magnitude: float, value: Any, name: str) -> float:
     if not math.isfinite(magnitude):
         raise InputError(f"{name} = {value!r} is not finite")
     return magnitude
@@ -100,7 +123,7 @@ def to_si(value: Any, unit: str, *, name: str = "value") -> float | np.ndarray:
     Parameters
     ----------
     value : str, float, int, pint.Quantity or a list of these
-        ``"4.7 mm"``, ``4.7e-3`` (bare numbers are already SI), ``"1.83e-3 kg m^2"``. Lists give arrays.
+        ``"4.7 mm"``, ``4.7e-3`` or ``"4.7e-3"`` (bare numbers are SI), ``"1.83e-3 kg m^2"``. Lists give arrays.
     unit : str
         The SI unit expected, e.g. ``"m"``, ``"Pa"``, ``"kg m^2"``, ``""`` for dimensionless. It fixes the
         dimension that ``value`` must have.
@@ -115,7 +138,7 @@ def to_si(value: Any, unit: str, *, name: str = "value") -> float | np.ndarray:
     target = registry().Unit(unit.replace("^", "**")) if unit else registry().dimensionless
     if isinstance(value, list | tuple | np.ndarray):
         return np.array([to_si(v, unit, name=f"{name}[{i}]") for i, v in enumerate(value)], dtype=float)
-    return _scalar_to_si(value, target, name)
+    return _scalar_to_si(value, target, name, unit)
 
 
 def format_si(value: float, unit: str, display: str | None = None, digits: int = 5) -> str:
