@@ -335,8 +335,8 @@ def mutate(change):
 RULES = [
     # (what changes, words every message must contain)
     (lambda d: d["hinge"][0]["profile"].update(t="0 mm"), ["hinge 'H1' (hinge #1): t = 0 mm, must be > 0"]),
-    (lambda d: d["hinge"][0]["profile"].update(R="4.7 kg"), ["hinge 'H1' (hinge #1): R = '4.7 kg' has the "
-                                                             "is a mass, expected a length"]),
+    (lambda d: d["hinge"][0]["profile"].update(R="4.7 kg"), ["hinge 'H1' (hinge #1): R = '4.7 kg' is a mass, "
+                                                             "expected a length"]),
     (lambda d: d["hinge"][0].update(profile={"type": "parabolic", "l": "9.4 mm", "t": "1 mm", "H": "1 mm"}),
      ["hinge 'H1' (hinge #1): profile: parabolic hinge: t = 0.001 m, H = 0.001 m", "must exceed"]),
     (lambda d: d["hinge"][0].update(profile={"type": "circle", "R": 1}),
