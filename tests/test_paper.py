@@ -54,7 +54,10 @@ def test_json_gives_the_corrected_numbers_and_out_writes_figures(tmp_path, capsy
         png, svg = out / f"{name}.png", out / f"{name}.svg"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
         assert b"<svg" in svg.read_bytes()[:1000] and svg.stat().st_size > 20_000
+    study = data.pop("study")  # the whole study beyond the lumped level (issue 6)
+    assert {"lever", "loaded_lever", "accelerometer", "experiment", "lumped_dynamics", "versions"} <= set(study)
     assert json.loads((out / "paper.json").read_text()) == data
+    assert (out / "report.html").stat().st_size > 100_000 and (out / "results.json").exists()
     assert "Errata" in (out / "report.md").read_text()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging folder left behind
 

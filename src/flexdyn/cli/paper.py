@@ -1,4 +1,4 @@
-"""``flexdyn paper``: the seed paper reproduced, corrected and explained."""
+"""``flexdyn paper``: the seed paper's whole study, reproduced, corrected and explained."""
 
 from __future__ import annotations
 
@@ -6,13 +6,15 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.console import Console
 
 from ._common import console, print_json
 
 __all__ = ["register"]
 
 
-def _print_report(report, out: Path) -> None:
+def _print_report(report, out: Path | None = None) -> None:
+    """The lumped reproduction's sections as tables on the terminal."""
     from rich.table import Table as RichTable
 
     from ..paper import CITATION
@@ -35,30 +37,58 @@ def _print_report(report, out: Path) -> None:
             console.print("  assumptions:")
             for line in section.assumptions:
                 console.print(f"    - {line}")
-    console.print(f"figures, report.md and paper.json written to {out}/")
+    if out is not None:
+        console.print(f"figures, report.md and paper.json written to {out}/")
+
+
+def _print_study(study, out: Path) -> None:
+    _print_report(study.paper)
+    console.rule("[bold]The whole study: drawn lever, PRB and FE, emulated experiment, Table 5 redone")
+    for line in study.summary():
+        console.print(f"  {line}")
+    console.print(f"report: {out / 'report.html'} (self-contained HTML), with results.json, figures/, "
+                  f"the lumped figures, report.md and paper.json; {study.seconds:.0f} s")
 
 
 def register(app: typer.Typer) -> None:
     @app.command()
     def paper(
-        out: Annotated[Path, typer.Option("--out", help="Folder for the figures (PNG, SVG), report.md and "
-                                          "paper.json.")] = Path("paper-report"),
-        as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON (SI units).")
-                           ] = False,
+        out: Annotated[Path, typer.Option("--out", help="Folder for the HTML report, its JSON and figures.")
+                       ] = Path("paper-report"),
+        as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON (SI units).")] = False,
+        lumped_only: Annotated[bool, typer.Option(
+            "--lumped-only", help="Only the lumped reproduction with its errata (a few seconds; no FE).")] = False,
     ) -> None:
-        """Reproduce the seed paper (Nguyen et al. 2020) at the lumped level, with its errata.
+        """Reproduce the seed paper (Nguyen et al. 2020): lumped model with errata, drawn lever by PRB and FE,
+        emulated damping test, Table 5 redone; an HTML report in --out.
 
         JSON keys: hinge_stiffness (N m/rad), K_eq (N m/rad), J_eq (kg m^2), omega_n (rad/s), f_n (Hz),
-        c_c (N m s/rad), cases (zeta, c, omega_d, f_d, ...), and one object per further section
-        (accelerometer, table5, responses, errata).
+        c_c (N m s/rad), cases (zeta, c, omega_d, f_d, ...), one object per further lumped section
+        (accelerometer, table5, responses, errata), and `study` (lever, loaded_lever, accelerometer,
+        experiment, lumped_dynamics, versions) unless --lumped-only.
         """
         from ..outputs import output_folder
-        from ..paper import reproduce
 
-        with output_folder(out) as staging:  # entered first: a bad --out fails before any work
-            report = reproduce()
-            report.write(staging)
+        if lumped_only:
+            from ..paper import reproduce
+
+            with output_folder(out) as staging:  # entered first: a bad --out fails before any work
+                report = reproduce()
+                report.write(staging)
+            if as_json:
+                print_json(report.to_json())
+            else:
+                _print_report(report, out)
+            return
+
+        from ..report import paper_study
+
+        progress = Console(stderr=True)
+        with output_folder(out) as staging, progress.status("paper study") as status:
+            study = paper_study(staging, progress=lambda stage: status.update(f"paper study: {stage}"))
         if as_json:
-            print_json(report.to_json())
+            data = study.paper.to_json()
+            data["study"] = {key: value for key, value in study.data.items() if key != "paper"}
+            print_json(data)
         else:
-            _print_report(report, out)
+            _print_study(study, out)

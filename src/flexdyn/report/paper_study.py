@@ -111,8 +111,6 @@ class PaperStudy:
                 lines.append(f"loaded lever, zeta {dyn.zeta:g}: FE vs PRB drift {dyn.drift('fem'):.3g} of a period "
                              f"per period (a frequency difference of the models), {last['time_error_fem']:.3g} at "
                              f"period {last['period']}")
-        if self.html is not None:
-            lines.append(f"report: {self.html}  ({self.seconds:.1f} s)")
         return lines
 
 
@@ -377,8 +375,9 @@ def paper_study(out_dir: str | Path | None = "paper-report", *, seed: int = 0, p
     Parameters
     ----------
     out_dir : path or None
-        Folder for ``report.html``, ``results.json`` and ``figures/`` (written completely or not at all);
-        None computes without writing.
+        Folder for ``report.html``, ``results.json`` and ``figures/``, and for the lumped reproduction's own
+        files (``fig16_velocity``, ``displacement``, ``acceleration`` as PNG and SVG, ``report.md``,
+        ``paper.json``), written completely or not at all; None computes without writing.
     seed : int
         Seed of the emulated experiment's noise.
     progress : callable, optional
@@ -446,6 +445,7 @@ def paper_study(out_dir: str | Path | None = "paper-report", *, seed: int = 0, p
     html = None
     if out_dir is not None:
         with output_folder(out_dir) as staging:
+            paper.write(staging)
             doc.write(staging, data)
         html = Path(out_dir) / "report.html"
     seconds = time.perf_counter() - start
