@@ -1,4 +1,4 @@
-"""Write a folder of results completely or not at all.
+"""Write results: a folder completely or not at all, and JSON of numpy-laden data.
 
 Results go first into a hidden staging folder beside the target; only when everything has been written are the
 files moved into place (``os.replace`` is atomic per file on one file system). A failure half-way leaves the
@@ -17,15 +17,21 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import json
+import math
 import os
 import shutil
 import tempfile
 from collections.abc import Iterator
+from dataclasses import asdict, is_dataclass
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from .errors import InputError
 
-__all__ = ["output_folder"]
+__all__ = ["jsonable", "output_folder", "write_json"]
 
 
 @contextlib.contextmanager
@@ -51,3 +57,36 @@ def output_folder(target: str | os.PathLike) -> Iterator[Path]:
                 os.replace(path, destination)
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+def jsonable(value: Any) -> Any:
+    """Numpy arrays and scalars, dataclasses, tuples and paths to plain JSON types; NaN and inf to None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> jsonable({"f": np.array([1.0, np.nan]), "k": (1, 2)})
+    {'f': [1.0, None], 'k': [1, 2]}
+    """
+    if is_dataclass(value) and not isinstance(value, type):
+        return jsonable(asdict(value))
+    if isinstance(value, dict):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple | set):
+        return [jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return jsonable(value.item())
+    if isinstance(value, complex):
+        return {"real": jsonable(value.real), "imag": jsonable(value.imag)}
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def write_json(path: str | os.PathLike, data: Any) -> None:
+    """Write ``data`` as indented JSON, through :func:`jsonable` (SI numbers, NaN and inf as null)."""
+    Path(path).write_text(json.dumps(jsonable(data), indent=2))

@@ -169,14 +169,12 @@ def register(app: typer.Typer) -> None:
         mech = load(file, hinge_model=hinge_model)
         data, model, modes = analysis(mech, hinge_model, safety_factor)
         if out is not None:
-            import json
 
-            from ..outputs import output_folder
-            from ._common import to_jsonable
+            from ..outputs import output_folder, write_json
 
             with output_folder(out) as staging:
                 files = _figures(staging, model, modes)
-                (staging / "analysis.json").write_text(json.dumps(to_jsonable(data), indent=2))
+                write_json(staging / "analysis.json", data)
                 with open(staging / "mode_shapes.csv", "w", newline="") as handle:
                     writer = csv.writer(handle)
                     writer.writerow(["coordinate"] + [f"mode {i + 1} ({f:.6g} Hz)"

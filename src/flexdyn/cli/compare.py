@@ -114,18 +114,17 @@ def _print(result) -> None:
 
 def _write(result, folder: Path) -> list[str]:
     import csv
-    import json
 
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ..outputs import write_json
     from ..report.figures import period_error_figure
-    from ..report.html import jsonable
 
     written = ["comparison.json"]
-    (folder / "comparison.json").write_text(json.dumps(jsonable(result.to_json()), indent=2))
+    write_json(folder / "comparison.json", result.to_json())
     rows = result.to_json()["periods"]
     if rows:
         keys = list(dict.fromkeys(k for row in rows for k in row))

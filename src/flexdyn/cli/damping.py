@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from ..errors import InputError
-from ._common import console, print_json, to_jsonable
+from ..outputs import write_json
+from ._common import console, print_json
 
 __all__ = ["register"]
 
@@ -182,7 +182,7 @@ def register(app: typer.Typer) -> None:
 
             with output_folder(out) as staging:
                 _save_figures(staging, before + after, comparison)
-                (staging / "damping.json").write_text(json.dumps(to_jsonable(data), indent=2))
+                write_json(staging / "damping.json", data)
         if as_json:
             print_json(data)
             return

@@ -109,8 +109,7 @@ def _write_outputs(out: Path, mech, model, result, data, deck_text) -> None:
     import matplotlib.pyplot as plt
 
     from .. import fem as fe
-    from ..outputs import output_folder
-    from ._common import to_jsonable
+    from ..outputs import output_folder, write_json
 
     with output_folder(out) as staging:
         fe.write_vtu(staging / "modes.vtu", model.mesh, model, result)
@@ -126,9 +125,8 @@ def _write_outputs(out: Path, mech, model, result, data, deck_text) -> None:
                 plt.close(ax.figure)
         if deck_text is not None:
             (staging / "calculix_modal.inp").write_text(deck_text)
-        import json
 
-        (staging / "fem.json").write_text(json.dumps(to_jsonable(data), indent=2))
+        write_json(staging / "fem.json", data)
 
 
 def _print_table(data) -> None:

@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..outputs import jsonable
 
 __all__ = ["SECTIONS", "FigureSpec", "PaperReport", "Section", "Table", "register_section", "reproduce"]
 
@@ -155,7 +156,7 @@ class PaperReport:
                 data.update(section.data)
             else:
                 data[section.key] = section.data
-        return _plain(data)
+        return jsonable(data)
 
     def to_markdown(self) -> str:
         from .inputs import CITATION
@@ -190,25 +191,6 @@ class PaperReport:
         (folder / "report.md").write_text(self.to_markdown())
         (folder / "paper.json").write_text(json.dumps(self.to_json(), indent=2) + "\n")
         return [*written, folder / "report.md", folder / "paper.json"]
-
-
-def _plain(value: Any) -> Any:
-    """Numpy scalars and arrays, tuples and non-finite floats to JSON types (NaN and inf become None)."""
-    import math
-
-    import numpy as np
-
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
-    if isinstance(value, np.generic):
-        return _plain(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def reproduce(keys: list[str] | None = None) -> PaperReport:

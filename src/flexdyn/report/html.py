@@ -23,46 +23,14 @@ from __future__ import annotations
 import base64
 import html
 import io
-import json
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..outputs import jsonable, write_json
+
 __all__ = ["Figure", "HtmlDocument", "Section", "Table", "format_number", "jsonable"]
-
-
-def jsonable(value: Any) -> Any:
-    """Numpy arrays and scalars, dataclasses, tuples and paths to plain JSON types; NaN and inf to None.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> jsonable({"f": np.array([1.0, np.nan]), "k": (1, 2)})
-    {'f': [1.0, None], 'k': [1, 2]}
-    """
-    import math
-    from dataclasses import asdict, is_dataclass
-
-    import numpy as np
-
-    if is_dataclass(value) and not isinstance(value, type):
-        return jsonable(asdict(value))
-    if isinstance(value, dict):
-        return {str(k): jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple | set):
-        return [jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return jsonable(value.tolist())
-    if isinstance(value, np.generic):
-        return jsonable(value.item())
-    if isinstance(value, complex):
-        return {"real": jsonable(value.real), "imag": jsonable(value.imag)}
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, Path):
-        return str(value)
-    return value
 
 
 def format_number(value: Any, digits: int = 5) -> str:
@@ -263,7 +231,7 @@ class HtmlDocument:
             (folder / "figures" / f"{figure.name}.svg").write_bytes(figure.svg)
             (folder / "figures" / f"{figure.name}.png").write_bytes(figure.png)
         if data is not None:
-            (folder / "results.json").write_text(json.dumps(jsonable(data), indent=2))
+            write_json(folder / "results.json", data)
         path = folder / name
         path.write_text(self.html(), encoding="utf-8")
         return path
