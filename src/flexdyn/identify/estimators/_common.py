@@ -9,7 +9,14 @@ from scipy.signal import find_peaks
 
 from ...errors import InputError
 
-__all__ = ["SingleModeEstimate", "dominant_frequency", "positive_peaks", "tail_noise_std"]
+__all__ = [
+    "SingleModeEstimate",
+    "dominant_frequency",
+    "half_power_bins",
+    "peak_offset",
+    "positive_peaks",
+    "tail_noise_std",
+]
 
 
 @dataclass(frozen=True)
@@ -30,10 +37,27 @@ def dominant_frequency(x: np.ndarray, dt: float, pad: int = 4) -> float:
     n = int(2 ** np.ceil(np.log2(max(x.size, 2) * pad)))
     spectrum = np.abs(np.fft.rfft(x - np.mean(x), n))
     k = int(np.argmax(spectrum[1:-1])) + 1
+    return float((k + peak_offset(spectrum, k)) / (n * dt))
+
+
+def peak_offset(spectrum: np.ndarray, k: int) -> float:
+    """Offset of a spectral peak from bin ``k``, in bins: a parabola through the log magnitudes of k-1, k, k+1."""
     lo, mid, hi = np.log(spectrum[k - 1 : k + 2] + 1e-300)
     denominator = lo - 2 * mid + hi
-    shift = 0.5 * (lo - hi) / denominator if denominator != 0 else 0.0
-    return float((k + shift) / (n * dt))
+    return 0.5 * (lo - hi) / denominator if denominator != 0 else 0.0
+
+
+def half_power_bins(power: np.ndarray, k: int) -> tuple[int, int]:
+    """The bins on either side of the peak at ``k`` where the power first falls to half of ``power[k]`` or below
+    (0 or the last bin when it does not)."""
+    half = 0.5 * power[k]
+    left = k
+    while left > 0 and power[left] > half:
+        left -= 1
+    right = k
+    while right < power.size - 1 and power[right] > half:
+        right += 1
+    return left, right
 
 
 def positive_peaks(x: np.ndarray, dt: float, frequency: float):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import InputError
-from ._common import SingleModeEstimate, dominant_frequency
+from ._common import SingleModeEstimate, dominant_frequency, half_power_bins, peak_offset
 
 __all__ = ["half_power"]
 
@@ -59,12 +59,7 @@ def half_power(
         raise InputError(f"half-power: band {band[0]:.4g}:{band[1]:.4g} Hz holds fewer than 3 spectral lines")
     k = int(inside[np.argmax(power[inside])])
     half = 0.5 * power[k]
-    left = k
-    while left > 0 and power[left] > half:
-        left -= 1
-    right = k
-    while right < power.size - 1 and power[right] > half:
-        right += 1
+    left, right = half_power_bins(power, k)
     if left == 0 or right == power.size - 1:
         raise InputError("half-power: the spectrum does not fall to half power on both sides of the peak")
 
@@ -75,9 +70,7 @@ def half_power(
 
     f1 = crossing(left, left + 1)
     f2 = crossing(right, right - 1)
-    lo, mid, hi = np.log(power[k - 1 : k + 2])
-    denominator = lo - 2 * mid + hi
-    f_peak = freq[k] + (0.5 * (lo - hi) / denominator if denominator != 0 else 0.0) * freq[1]
+    f_peak = freq[k] + peak_offset(power, k) * freq[1]
     zeta_measured = (f2 - f1) / (2.0 * f_peak)
     window_correction = 1.0 / (window_tau * 2.0 * np.pi * f_peak) if window_tau else 0.0
     zeta = zeta_measured - window_correction

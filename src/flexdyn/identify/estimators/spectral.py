@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import find_peaks
 
+from ._common import half_power_bins, peak_offset
+
 __all__ = ["SpectralPeaks", "spectral_peaks"]
 
 
@@ -51,17 +53,8 @@ def spectral_peaks(
     frequencies, zetas = [], []
     power = spectrum**2
     for k in index:
-        lo, mid, hi = np.log(spectrum[k - 1 : k + 2] + 1e-300)
-        denominator = lo - 2 * mid + hi
-        shift = 0.5 * (lo - hi) / denominator if denominator != 0 else 0.0
-        f0 = (k + shift) * freq[1]
-        half = 0.5 * power[k]
-        left = k
-        while left > 0 and power[left] > half:
-            left -= 1
-        right = k
-        while right < power.size - 1 and power[right] > half:
-            right += 1
+        f0 = (k + peak_offset(spectrum, k)) * freq[1]
+        left, right = half_power_bins(power, k)
         width = (right - left) * freq[1]
         frequencies.append(f0)
         zetas.append(max(width / (2.0 * max(f0, freq[1])), 1e-6))
