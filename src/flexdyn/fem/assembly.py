@@ -142,6 +142,20 @@ def _skfem_mesh(fmesh: FEMesh):
     return cls(np.ascontiguousarray(fmesh.nodes.T), np.ascontiguousarray(fmesh.cells.T))
 
 
+def _node_pattern(cells: np.ndarray, n_nodes: int) -> sp.csr_matrix:
+    """Which nodes share an element: the node graph as CSR, sorted indices, int32 index arrays.
+
+    Formed as incidence times its transpose, so the only temporaries are the incidence (6 or 10 entries per
+    element) and the product, never the 36 or 100 (row, col) pairs per element.
+    """
+    n_cells, n_local = cells.shape
+    incidence = sp.csr_matrix((np.ones(cells.size, dtype=np.int32), cells.ravel().astype(np.int32, copy=False),
+                               np.arange(0, cells.size + 1, n_local, dtype=np.int32)), shape=(n_cells, n_nodes))
+    graph = (incidence.T.tocsr() @ incidence).tocsr()
+    graph.sort_indices()
+    return graph
+
+
 def _assemble(fmesh: FEMesh, lam: float, mu: float, rho: float, report, chunk: int | None = None,
               intorder: int = 4):
     """Isotropic elasticity and consistent mass of P2 isoparametric elements, per unit thickness in 2D.
@@ -151,41 +165,83 @@ def _assemble(fmesh: FEMesh, lam: float, mu: float, rho: float, report, chunk: i
     per-DOF-pair weak form, and bounded in memory), straight in our DOF numbering dim * node + component:
     K_e[a i, b j] = sum_q dx (lam G_ai G_bj + mu (G_ak G_bk delta_ij + G_aj G_bi)),  M_e[a i, b j] = rho N_a N_b
     delta_ij.
+
+    Memory: the node graph (which nodes share an element) is formed once; every chunk's element matrices are
+    summed straight into the values of its dim x dim blocks (K) and of its scalar entries (M, the same on
+    every component), so what is held is the final matrices plus one chunk, and K is expanded to CSR once.
     """
     from skfem import Basis, ElementTetP2, ElementTriP2
+    from skfem.assembly import Dofs
 
     smesh = _skfem_mesh(fmesh)
     element = ElementTriP2() if fmesh.dim == 2 else ElementTetP2()
+    # a Basis otherwise numbers the DOFs and maps the DOF locations of the whole mesh again for every chunk
+    # (time and memory of the whole mesh per chunk); we use neither, only the chunk's shape functions
+    skfem_dofs = Dofs(smesh, element)
     dim = fmesh.dim
+    n_nodes = fmesh.nodes.shape[0]
     n_local = fmesh.cells.shape[1]
-    n_dof = fmesh.nodes.shape[0] * dim
-    K = sp.csr_matrix((n_dof, n_dof))
-    M = sp.csr_matrix((n_dof, n_dof))
-    eye = np.eye(dim)
+    n_dof = n_nodes * dim
+    graph = _node_pattern(fmesh.cells, n_nodes)
+    indptr, indices = graph.indptr, graph.indices
+    nnz = len(indices)
+    # sorted key row * n + col of every node-graph entry: a chunk's entries find their slot by bisection
+    keys = np.repeat(np.arange(n_nodes, dtype=np.int64) * n_nodes, np.diff(indptr)) + indices
+    del graph
+    K_blocks = np.zeros((nnz, dim, dim))  # BSR layout, so the CSR expansion reads it without a copy
+    M_scalar = np.zeros(nnz)
     n_cells = len(fmesh.cells)
     chunk = chunk or (20000 if dim == 2 else 4000)
-    size = n_local * dim
     for start in range(0, n_cells, chunk):
         elements = np.arange(start, min(start + chunk, n_cells))
-        basis = Basis(smesh, element, elements=elements, intorder=intorder)
+        basis = Basis(smesh, element, elements=elements, intorder=intorder, dofs=skfem_dofs, disable_doflocs=True)
         dx = basis.dx  # (e, q): weights times |det J|
         G = np.stack([basis.basis[a][0].grad for a in range(n_local)], axis=1)  # (d, a, e, q)
         N = np.stack([np.asarray(basis.basis[a][0]) for a in range(n_local)], axis=0)  # (a, e, q)
-        A = np.einsum("iaeq,jbeq,eq->eaibj", G, G, dx, optimize=True)
-        trace = np.einsum("eakbk->eab", A)
-        Ke = lam * A + mu * np.einsum("eab,ij->eaibj", trace, eye) + mu * A.transpose(0, 1, 4, 3, 2)
-        Me = rho * np.einsum("aeq,beq,eq->eab", N, N, dx, optimize=True)
-        cells = fmesh.cells[elements]
-        dofs = (dim * cells[:, :, None] + np.arange(dim)).reshape(len(elements), -1)  # (e, a i)
-        rows = np.repeat(dofs, size, axis=1).ravel()
-        cols = np.tile(dofs, (1, size)).ravel()
-        # summing chunk by chunk keeps the memory at the final CSR plus one chunk (1e6 DOFs in 2D fit)
-        K = K + sp.csr_matrix((Ke.reshape(-1), (rows, cols)), shape=(n_dof, n_dof))
-        Mfull = np.einsum("eab,ij->eaibj", Me, eye)  # the scalar block on every component
-        M = M + sp.csr_matrix((Mfull.reshape(-1), (rows, cols)), shape=(n_dof, n_dof))
+        A = np.einsum("iaeq,jbeq,eq->ijeab", G, G, dx, optimize=True)  # (i, j, e, a, b)
+        trace = np.einsum("kkeab->eab", A)
+        cells = fmesh.cells[elements].astype(np.int64)
+        slot = np.searchsorted(keys, (cells[:, :, None] * n_nodes + cells[:, None, :]).ravel())  # (e a b)
+        for i in range(dim):
+            for j in range(dim):
+                Ke = lam * A[i, j] + mu * A[j, i] + (mu * trace if i == j else 0.0)
+                K_blocks[:, i, j] += np.bincount(slot, weights=Ke.ravel(), minlength=nnz)
+        Me = np.einsum("aeq,beq,eq->eab", N, N, dx, optimize=True)
+        M_scalar += np.bincount(slot, weights=Me.ravel(), minlength=nnz)
         report("assembly", min(1.0, (start + len(elements)) / n_cells) * 0.9)
+    del keys, A, G, N
+    M_scalar *= rho
+    K = sp.bsr_matrix((K_blocks, indices, indptr), shape=(n_dof, n_dof)).tocsr()
+    del K_blocks
+    K.eliminate_zeros()
+    M = _expand_scalar(M_scalar, indptr, indices, dim)
     M.eliminate_zeros()
     return K, M
+
+
+def _expand_scalar(values: np.ndarray, indptr: np.ndarray, indices: np.ndarray, dim: int) -> sp.csr_matrix:
+    """The CSR matrix of a node-level scalar matrix repeated on every component (``kron(S, I_dim)``), built
+    in place: row dim r + i holds the entries of node row r at columns dim c + i.
+
+    >>> S = sp.csr_matrix(np.array([[1.0, 2.0], [0.0, 3.0]]))
+    >>> bool((_expand_scalar(S.data, S.indptr, S.indices, 2) != sp.kron(S, sp.identity(2))).nnz == 0)
+    True
+    """
+    row_nnz = np.diff(indptr)
+    nnz = len(indices)
+    index_dtype = np.int32 if dim * nnz < 2**31 else np.int64
+    out_indptr = np.zeros(dim * len(row_nnz) + 1, dtype=index_dtype)
+    np.cumsum(np.repeat(row_nnz, dim), out=out_indptr[1:])
+    first = np.repeat(indptr[:-1].astype(np.int64) * (dim - 1), row_nnz) + np.arange(nnz)  # slot of component 0
+    row_nnz_of = np.repeat(row_nnz.astype(np.int64), row_nnz)
+    out_indices = np.empty(dim * nnz, dtype=index_dtype)
+    out_data = np.empty(dim * nnz)
+    for i in range(dim):
+        where = first + i * row_nnz_of
+        out_indices[where] = dim * indices + i
+        out_data[where] = values
+    n = dim * len(row_nnz)
+    return sp.csr_matrix((out_data, out_indices, out_indptr), shape=(n, n))
 
 
 def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
@@ -220,26 +276,24 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
     scale = mech.thickness if fmesh.dim == 2 else 1.0
     intorder = intorder or (4 if fmesh.dim == 2 else 2)
     K, M = _assemble(fmesh, lam, mu, mech.material.rho, report, intorder=intorder)
-    K, M = K * scale, M * scale
+    K.data *= scale  # in place: K * scale would hold a second copy of the matrix for a moment
+    M.data *= scale
     lumped = _lumped_masses(mech, fmesh)
-    if lumped:
-        extra = np.zeros(K.shape[0])
-        for node, m in lumped.values():
-            extra[fmesh.dim * node: fmesh.dim * node + fmesh.dim] += m
-        M = (M + sp.diags(extra)).tocsr()
+    for node, m in lumped.values():
+        dofs = np.arange(fmesh.dim * node, fmesh.dim * node + fmesh.dim)
+        M = _add_entries(M, dofs, dofs, np.full(fmesh.dim, m))
     springs = _actuator_springs(mech, fmesh)
     for node, direction, k in springs.values():
         g = np.zeros(K.shape[0])
         g[fmesh.dim * node: fmesh.dim * node + fmesh.dim] = direction[: fmesh.dim]
         nz = np.flatnonzero(g)
-        K = (K + sp.csr_matrix((k * np.outer(g[nz], g[nz]).ravel(), (np.repeat(nz, nz.size), np.tile(nz, nz.size))),
-                               shape=K.shape)).tocsr()
+        K = _add_entries(K, np.repeat(nz, nz.size), np.tile(nz, nz.size), k * np.outer(g[nz], g[nz]).ravel())
     held = np.zeros(K.shape[0], dtype=bool)
     for c in range(fmesh.dim):
         held[fmesh.dim * fmesh.clamped + c] = True
     free = np.flatnonzero(~held)
-    K_free = K[free][:, free].tocsr()
-    M_free = M[free][:, free].tocsr()
+    K_free = _restrict(K, ~held)
+    M_free = _restrict(M, ~held)
     report("assembly", 1.0)
     assumptions = (
         f"idealization: {_DESCRIPTION[idealization]} = {mech.thickness * 1e3:.4g} mm",
@@ -255,6 +309,47 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
                         "mass lumped there (in every direction); actuator damping is not in the FE matrices",)
     return FEModel(fmesh, K, M, free, K_free, M_free, idealization, mech.material, float(mech.thickness),
                    lumped, springs, assumptions, {"element": "P2 isoparametric (scikit-fem)", "intorder": intorder})
+
+
+def _add_entries(A: sp.csr_matrix, rows: np.ndarray, cols: np.ndarray, values: np.ndarray) -> sp.csr_matrix:
+    """A + the few given entries: in place where A already stores them (sorted CSR), else by a sparse sum."""
+    A.sort_indices()  # a no-op for the assembled matrices
+    slots = []
+    for r, c in zip(rows, cols, strict=True):
+        lo, hi = A.indptr[r], A.indptr[r + 1]
+        k = lo + np.searchsorted(A.indices[lo:hi], c)
+        if k == hi or A.indices[k] != c:
+            return (A + sp.csr_matrix((values, (rows, cols)), shape=A.shape)).tocsr()
+        slots.append(k)
+    for k, v in zip(slots, values, strict=True):
+        A.data[k] += v
+    return A
+
+
+def _restrict(A: sp.csr_matrix, keep: np.ndarray) -> sp.csr_matrix:
+    """``A[keep][:, keep]`` in one pass: the entries in kept rows and columns, renumbered (sorted order kept).
+
+    Only the result and a byte per entry of A are allocated; the two-step fancy index holds ``A[keep]`` too.
+
+    >>> A = sp.csr_matrix(np.arange(16.0).reshape(4, 4))
+    >>> keep = np.array([True, False, True, True])
+    >>> _restrict(A, keep).toarray()
+    array([[ 0.,  2.,  3.],
+           [ 8., 10., 11.],
+           [12., 14., 15.]])
+    """
+    entry_kept = np.repeat(keep, np.diff(A.indptr))
+    entry_kept &= keep[A.indices]
+    new_index = np.cumsum(keep, dtype=A.indices.dtype) - 1
+    # a trailing False makes every row start a valid index; reduceat gives one element for an empty row: zero it
+    counts = np.add.reduceat(np.append(entry_kept, False), A.indptr[:-1], dtype=A.indptr.dtype)
+    counts[np.diff(A.indptr) == 0] = 0
+    indptr = np.zeros(int(keep.sum()) + 1, dtype=A.indptr.dtype)
+    np.cumsum(counts[keep], out=indptr[1:])
+    indices = new_index[A.indices[entry_kept]]
+    data = A.data[entry_kept]
+    n = len(indptr) - 1
+    return sp.csr_matrix((data, indices, indptr), shape=(n, n))
 
 
 def _lumped_masses(mech, fmesh: FEMesh) -> dict[str, tuple[int, float]]:

@@ -59,8 +59,9 @@ def factorize(A: sp.spmatrix, solver: str = "auto") -> Callable[[np.ndarray], np
             return pardiso.solve(upper, np.asarray(b, dtype=float))
 
         return solve
-    lu = sla.splu(sp.csc_matrix(A), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                  options={"SymmetricMode": True})
+    # A is symmetric, so the CSC view of a CSR A is its transpose, i.e. A itself: no copy of the matrix
+    csc = A.T if A.format == "csr" else sp.csc_matrix(A)
+    lu = sla.splu(csc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
     return lu.solve
 
 
