@@ -125,11 +125,19 @@ def test_missing_ccx_is_a_clear_error(tmp_path, monkeypatch):
 
 def test_actuator_springs_and_masses_agree(ccx, tmp_path):
     # the bridge amplifier's piezo stacks are springs to ground (SPRINGA in the deck) with lumped moving masses;
-    # its leaf hinges are straight, so every element is straight-sided and CPE6 and our P2 plane strain are the
-    # same discrete model: agreement to the 7 digits of the .dat file
+    # with its corner-filleted hinges swapped for straight leaves every element is straight-sided, and CPE6 and
+    # our P2 plane strain are the same discrete model: agreement to the 7 digits of the .dat file. (The example
+    # carries the stack's mass as point masses; here it is the actuators' moving mass, the path under test.)
+    import dataclasses
+
     from flexdyn import mechanism
+    from flexdyn.hinges import make_profile
 
     mech = mechanism.load(mechanism.resolve("bridge-amplifier"))
+    leaf = make_profile("leaf", l=3e-3, t=0.5e-3)
+    mech = dataclasses.replace(
+        mech, hinges=tuple(dataclasses.replace(h, profile=leaf) for h in mech.hinges), point_masses=(),
+        actuators=tuple(dataclasses.replace(a, moving_mass=1.17e-3) for a in mech.actuators))
     assert mech.actuators
     model = fem.build(mech, fem.mesh(mech, elements_across_neck=1.5), "plane-strain")
     assert model.springs and any(k.startswith("actuator:") for k in model.lumped_masses)

@@ -148,8 +148,10 @@ def serial_parallelograms(stages: int, height: float = 0.03, span: float = 0.04,
     Ports ``top`` (the last platform, along +x) and ``stage1`` .. on every platform.
     """
     g = _builder(stiffness, profile, hinge_length, width, thickness, mat, damping)
-    g.bodies.append(_ground("ground", (span / 2, -g.gap / 2 - 0.01), max(span, 0.02) + 0.02, thickness,
-                            g.mat.rho))
+    # The ground block's top face holds the posts' lower hinge end faces (y = -gap / 2); it must not reach up
+    # into the necks or the posts.
+    size = max(span, 0.02) + 0.02
+    g.bodies.append(_ground("ground", (span / 2, -g.gap / 2 - size / 2), size, thickness, g.mat.rho))
     below, y0, ports = "ground", 0.0, []
     platform_w = 2 * width
     for s in range(1, stages + 1):
