@@ -39,7 +39,7 @@ def _parse_band(text: str | None):
 
 
 def _split_after(tokens: list[str]) -> tuple[list[str], list[str]]:
-    before, after, target = [], [], None
+    before, after = [], []
     target = before
     for token in tokens:
         if token == "--after":
