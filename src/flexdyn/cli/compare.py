@@ -76,12 +76,7 @@ def _print(result) -> None:
             if item is None:
                 cells.append("-")
                 continue
-            text = f"{item['frequency']:.5g}"
-            if item.get("frequency_std") is not None and math.isfinite(item["frequency_std"]):
-                text += f" ± {item['frequency_std']:.2g}"
-            if name != table.reference and item["relative_difference"] is not None:
-                text += f" ({100 * item['relative_difference']:+.2f} %)"
-            cells.append(text)
+            cells.append(table.frequency_text(name, item))
         modes.add_row(*cells)
     console.print(modes)
     if rows:

@@ -98,6 +98,15 @@ class ModeComparison:
             rows.append(entry)
         return rows
 
+    def frequency_text(self, name: str, item: dict) -> str:
+        """A cell of a frequency table: ``f ± std (+x.xx %)``, the difference against the reference source."""
+        text = f"{item['frequency']:.5g}"
+        if item.get("frequency_std") is not None and np.isfinite(item["frequency_std"]):
+            text += f" ± {item['frequency_std']:.2g}"
+        if name != self.reference and item["relative_difference"] is not None:
+            text += f" ({100 * item['relative_difference']:+.2f} %)"
+        return text
+
     def plot(self, ax=None):
         """Frequencies of every source, grouped by mode (bars); returns the Axes."""
         import matplotlib.pyplot as plt

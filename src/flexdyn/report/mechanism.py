@@ -126,12 +126,7 @@ def _modes_section(doc: HtmlDocument, comparison) -> None:
                 row.append(None)
                 zeta_row.append(None)
                 continue
-            text = f"{item['frequency']:.5g}"
-            if item.get("frequency_std") is not None and np.isfinite(item["frequency_std"]):
-                text += f" ± {item['frequency_std']:.2g}"
-            if name != table.reference and item["relative_difference"] is not None:
-                text += f" ({100 * item['relative_difference']:+.2f} %)"
-            row.append(text)
+            row.append(table.frequency_text(name, item))
             zeta = f"{item['damping_ratio']:.4g}"
             if item.get("damping_ratio_std") is not None and np.isfinite(item["damping_ratio_std"]):
                 zeta += f" ± {item['damping_ratio_std']:.2g}"
