@@ -35,3 +35,16 @@ def test_examples_lists_every_name(capsys):
     assert main(["examples"]) == 0
     out = capsys.readouterr().out
     assert all(name in out for name in EXAMPLES)
+
+
+def test_version_and_help(capsys):
+    import flexdyn
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"flexdyn {flexdyn.__version__}"
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    # every command of the README's tour is on the app
+    for command in ("paper", "hinge", "check", "examples", "analyze", "simulate", "fem", "damping", "compare",
+                    "report"):
+        assert command in out
