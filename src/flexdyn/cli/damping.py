@@ -33,6 +33,8 @@ def _parse_band(text: str | None):
     except ValueError:
         raise InputError(f"--band {text!r}: LO and HI must be numbers in Hz") from None
     lo = 0.0 if lo is None else lo
+    if hi is None:
+        raise InputError(f"--band {text!r}: HI is missing; write it as LO:HI in Hz, e.g. 700:1000")
     if hi is None or not (0 <= lo < hi):
         raise InputError(f"--band {text!r}: need 0 <= LO < HI")
     return lo, hi
@@ -82,13 +84,24 @@ def _summary_table(title, summaries):
 
 
 def _print_results(label, results, summaries):
+    from rich.markup import escape
+
+    # assumptions shared by every record are printed once, after them; the others with their record
+    shared = [a for a in results[0].assumptions if all(a in r.assumptions for r in results)] if results else []
     for result in results:
         console.print(_mode_table(f"{label}{result.record.name}: {result.method}, residual std "
                                   f"{result.residual_std:.3g}", result))
+        for assumption in result.assumptions:
+            if assumption not in shared:
+                console.print(f"  assumed: {escape(assumption)}")
         if result.dropped:
             console.print(f"  {len(result.dropped)} candidate(s) not reported (reasons in --json 'dropped')")
         for warning in result.warnings:
-            console.print(f"  [yellow]warning[/yellow]: {warning}")
+            console.print(f"  [yellow]warning[/yellow]: {escape(warning)}")
+    if shared:
+        console.print(f"{label}assumed{' for every record' if len(results) > 1 else ''}:")
+        for assumption in shared:
+            console.print(f"  {escape(assumption)}")
     if len(results) > 1:
         console.print(_summary_table(f"{label}across {len(results)} records", summaries))
 
@@ -112,6 +125,19 @@ def _save_figures(folder: Path, results, comparison):
         for suffix in ("png", "svg"):
             fig.savefig(folder / f"before_after.{suffix}", dpi=120)
         plt.close(fig)
+
+
+def _refuse_duplicates(records, side: str) -> None:
+    """Identical samples in two records of one state are one measurement, not repeats (zero scatter)."""
+    seen = {}
+    for record in records:
+        key = (record.dt, record.signal.tobytes())
+        if key in seen:
+            raise InputError(
+                f"{seen[key].source} and {record.source}{side}: identical samples; repeated records must be "
+                f"separate measurements (the scatter across copies is zero, its confidence interval meaningless)"
+            )
+        seen[key] = record
 
 
 def register(app: typer.Typer) -> None:
@@ -164,6 +190,8 @@ def register(app: typer.Typer) -> None:
                 raise InputError("give at least one FILE (or --synthetic before)")
             before_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in before_files]
             after_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in after_files]
+            _refuse_duplicates(before_records, "")
+            _refuse_duplicates(after_records, " (after)")
         options = {"method": method, "band": band_hz, "modes": modes}
         before = [identify(r, **options) for r in before_records]
         after = [identify(r, **options) for r in after_records]

@@ -250,7 +250,10 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
     criterion = pencil.criterion
     keep, nuisance, dropped = _screen(pencil.sigma, pencil.omega, pencil.amplitude, duration, dt, band)
     if not keep:
-        reasons = "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped) or "none above the noise"
+        shown = 4  # a handful explains the refusal; dozens of over-damped candidates would bury it
+        reasons = "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped[:shown]) or "none above the noise"
+        if len(dropped) > shown:
+            reasons += f"; and {len(dropped) - shown} more candidates"
         raise InputError(f"no decaying mode found in the record ({'band ' + str(band.band) if band else 'full band'}"
                          f"): {reasons}")
     energy = _energy(np.abs(pencil.amplitude), pencil.sigma, duration)
@@ -519,6 +522,16 @@ def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap,
 
         record = check_record(Record(signal=np.asarray(data, dtype=float), dt=float(dt),
                                      quantity=quantity or "acceleration"))
+    try:
+        return _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy)
+    except InputError as error:
+        # the estimators do not know the file: name it, so that a batch of records says which one failed
+        if str(error).startswith(record.name):
+            raise
+        raise InputError(f"{record.name}: {error}") from None
+
+
+def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy):
     method_used = "nls" if method == "auto" else method
     # Model fits use every sample after the onset (noise-only samples cost time, not accuracy); the
     # peak- and envelope-based estimators need the record cut at the noise floor.
@@ -570,7 +583,21 @@ def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap,
     if method_used not in SINGLE_MODE and all(not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes_found):
         listing = ", ".join(f"{m.frequency:.4g} Hz zeta {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g}"
                             for m in modes_found)
-        raise InputError(f"{record.name}: no decay: the damping is not distinguishable from zero ({listing})")
+        hint = ""
+        if band_filter is not None:
+            hint = (f"; the band's filter transient leaves out {2 * band_filter.skip * dt:.3g} s of the "
+                    f"{record.duration:.3g} s record: try a wider --band")
+        raise InputError(f"{record.name}: no decay: the damping is not distinguishable from zero ({listing}){hint}")
+    if method_used in SINGLE_MODE:
+        for m in modes_found:
+            if not (m.damping_ratio > 2 * m.damping_ratio_std):
+                # the peak/envelope estimators can return zeta <= 0 from noisy peaks: say so, do not refuse,
+                # since showing how bad e.g. the paper's estimator is on a record is a legitimate use
+                warnings.append(
+                    f"{method_used}: zeta = {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g} at "
+                    f"{m.frequency:.5g} Hz is not distinguishable from zero (or negative): this estimator "
+                    f"cannot resolve the decay here; use --method nls"
+                )
     if record.duration * min(m.frequency for m in modes_found) < 3:
         warnings.append("record shorter than 3 periods of the lowest mode: its estimate is poorly conditioned")
     return IdentificationResult(

@@ -167,6 +167,15 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Pre
     else:
         assumptions.append("onset: the largest |x| (no force channel)")
     onset = find_onset(x, force_check, dt)
+    level = np.abs(x - np.median(x))
+    if force_check is None and onset > 0.5 * x.size and np.mean(level[:onset] > 0.1 * level.max()) > 0.1:
+        # the onset is the largest |x|, late in the record, and the signal was already well above the noise long
+        # before it (unlike a quiet pre-trigger): it grows towards the end instead of decaying after an impact
+        raise InputError(
+            f"{record.name}: no decay: the largest |x| is at t = {record.t0 + onset * dt:.6g} s, "
+            f"{onset / x.size:.0%} into the record; the signal grows (or is stationary) instead of decaying "
+            f"from an impact (cut the record to start at the impact)"
+        )
     if x.size - onset < MIN_DECAY_SAMPLES:
         raise InputError(
             f"{record.name}: record too short: {x.size - onset} samples after the onset (sample {onset}), "

@@ -103,12 +103,33 @@ def check_record(record: Record) -> Record:
         raise InputError(f"{name}: sample interval dt = {record.dt!r} s, must be > 0")
     if record.quantity not in QUANTITIES:
         raise InputError(f"{name}: quantity {record.quantity!r}, must be one of {', '.join(QUANTITIES)}")
+    if np.all(x == x[0]):
+        # a flat record is not an overload (nothing entered the flat run): a disconnected or dead sensor
+        raise InputError(f"{name}: the signal is constant (all {x.size} samples = {x[0]:.6g}); no decay to analyse")
     clipping = detect_clipping(x)
     if clipping:
         raise InputError(f"{name}: the signal is clipped (overload): {clipping}; re-measure with more range")
     if record.force is not None and not np.all(np.isfinite(record.force)):
         raise InputError(f"{name}: the force channel holds NaN or infinite samples")
     return record
+
+
+def _rounded_uniform(time: np.ndarray, dt: float) -> bool:
+    """True when ``time`` is a uniform grid printed with a fixed number of decimals (e.g. 25.6 kHz to 1 us).
+
+    The printed resolution ``q`` is the largest power of ten all times are multiples of; such a column is
+    uniform when every time lies within ``q/2`` (plus 0.1 % of a step) of the straight line through it, and
+    ``q`` is at most 5 % of a step (coarser print rounding would hide real jitter).
+    """
+    k = np.arange(time.size)
+    for decimals in range(13):
+        q = 10.0 ** -decimals
+        if q > 0.05 * dt:
+            continue
+        if np.all(np.abs(time / q - np.round(time / q)) < 1e-3):
+            t0 = float(np.mean(time - k * dt))
+            return bool(np.max(np.abs(time - (t0 + k * dt))) <= 0.5 * q + 1e-3 * dt)
+    return False
 
 
 def _check_time(time: np.ndarray, source: str) -> float:
@@ -119,11 +140,12 @@ def _check_time(time: np.ndarray, source: str) -> float:
         raise InputError(f"{source}: record too short: 1 sample, need at least {MIN_SAMPLES}")
     if np.any(step <= 0):
         k = int(np.argmax(step <= 0))
-        raise InputError(f"{source}: time is not increasing at sample {k + 1} (t = {time[k + 1]!r} s)")
+        raise InputError(f"{source}: time is not increasing at sample {k + 1} (t = {float(time[k + 1]):.7g} s after "
+                         f"{float(time[k]):.7g} s); time must increase strictly")
     dt = float((time[-1] - time[0]) / (time.size - 1))
     worst = int(np.argmax(np.abs(step - dt)))
     # 0.1 % of a step: far above float rounding of stored times, far below a genuine jitter or gap
-    if abs(step[worst] - dt) > 1e-3 * dt:
+    if abs(step[worst] - dt) > 1e-3 * dt and not _rounded_uniform(time, dt):
         raise InputError(
             f"{source}: non-uniform sampling: step {step[worst]:.6g} s at sample {worst + 1}, mean step "
             f"{dt:.6g} s (tolerance 0.1 %); resample to a uniform grid first"
@@ -206,7 +228,15 @@ def _assemble(
     time_index = [i for i, r in roles.items() if r == "time"]
     time = time_known
     if time is None and time_index:
-        time = columns[time_index[0]] * (to_si(f"1 {units[time_index[0]]}", "s") if units[time_index[0]] else 1.0)
+        k = time_index[0]
+        scale = 1.0
+        if units[k]:
+            try:
+                scale = to_si(f"1 {units[k]}", "s")
+            except InputError:
+                raise InputError(f"{source}: time column '{names[k]}' has unit '{units[k]}', which is not a time "
+                                 f"(use s, ms, ...)") from None
+        time = columns[k] * scale
     if time is None and dt is None and count > 1 and _is_time_column(columns[0]):
         roles[0] = "time"
         time = columns[0]
@@ -319,6 +349,8 @@ def _read_csv(path: Path, fs, channel, quantity) -> Record:
             return False
 
     header = not all(numeric(tok) for tok in first if tok)
+    if header and len(first) > 1 and not first[-1]:
+        first = first[:-1]  # a trailing delimiter on the header line names no column
     names, units = [], []
     if header:
         for token in first:
@@ -327,13 +359,21 @@ def _read_csv(path: Path, fs, channel, quantity) -> Record:
             names.append(name)
             units.append(unit)
         data_lines = body[1:]
+        if not data_lines:
+            raise InputError(f"{source}: no data rows (only the header {body[0].strip()!r})")
     else:
         data_lines = body
+    if delimiter != " " and data_lines and all(line.rstrip().endswith(delimiter) for line in data_lines):
+        # spreadsheet and DAQ exports end every row with the delimiter: an empty last column, not data
+        data_lines = [line.rstrip()[:-1] for line in data_lines]
     try:
         table = np.loadtxt(io.StringIO("\n".join(data_lines)), delimiter=None if delimiter == " " else delimiter,
                            ndmin=2)
     except ValueError as error:
-        raise InputError(f"{source}: cannot read the numbers ({error})") from None
+        hint = ""
+        if delimiter != "," and any(re.search(r"\d,\d", line) for line in data_lines[:20]):
+            hint = "; numbers must use a decimal point, not a decimal comma"
+        raise InputError(f"{source}: cannot read the numbers ({error}){hint}") from None
     if not header:
         names = [str(i) for i in range(table.shape[1])]
         units = [""] * table.shape[1]
