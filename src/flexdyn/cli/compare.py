@@ -11,8 +11,9 @@ from rich.table import Table
 
 from ..errors import InputError
 from ._common import console, print_json
+from .fem import check_elements_across_neck, check_out_folder, progress_console
 
-__all__ = ["integrators_from_options", "register", "run_comparison"]
+__all__ = ["integrators_from_options", "register", "run_comparison", "stage_printer"]
 
 _NAMES = {"prb": "PRB", "prb_compliance": "PRB compliance", "fem": "FE plane stress",
           "fem_plane_strain": "FE plane strain", "fem_3d": "FE 3D", "measured": "measured"}
@@ -26,6 +27,15 @@ def integrators_from_options(integrator: str, step: float | None, rtol: float, c
     if coarse_step is not None:
         chosen.append(Integrator("newmark", step=coarse_step))
     return tuple(chosen)
+
+
+def stage_printer(json_output: bool):
+    """``progress(stage)`` for :func:`run_comparison`: to the terminal, or with ``--json`` to standard error when it
+    is a terminal (standard output carries the JSON; a log file gets no stage lines)."""
+    target = progress_console(json_output)
+    if json_output and not target.is_terminal:
+        return None
+    return lambda stage: target.print(f"[dim]{escape(stage)} ...[/dim]")
 
 
 def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] | None = None,
@@ -47,6 +57,8 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
             raise InputError(f"--zeta {z!r}: must be >= 0 and < 1 (an under-damped free decay)")
     if modes < 1:
         raise InputError(f"--modes {modes}: must be >= 1")
+    # checked here: a bad value reaching the FE mesh would only mark FE "not run" and exit 0
+    check_elements_across_neck(elements_across_neck)
     mech = load(file)
     for path in measured or ():
         if not Path(path).is_file():
@@ -165,11 +177,11 @@ def register(app: typer.Typer) -> None:
         modes: int = typer.Option(4, "--modes", help="Modes per model."),
     ) -> None:
         """Compare PRB (both hinge models), FE and measurement per mode, and free decays per period."""
+        check_out_folder(out)
         result = run_comparison(file, measured, zeta=zeta, integrator=integrator, step=step, rtol=rtol,
                                 coarse_step=coarse_step, duration=duration, output=output, fem=not no_fem,
                                 fem_3d=fem_3d, elements_across_neck=elements_across_neck, modes=modes,
-                                progress=None if json_output else
-                                (lambda stage: console.print(f"[dim]{escape(stage)} ...[/dim]")))
+                                progress=stage_printer(json_output))
         files = []
         if out is not None:
             from ..outputs import output_folder

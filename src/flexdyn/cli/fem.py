@@ -11,7 +11,42 @@ import typer
 from ..errors import InputError
 from ._common import console, print_json
 
-__all__ = ["register", "resolve_mechanism"]
+__all__ = ["EFFECTIVE_MASS_DEFINITION", "MAX_ELEMENTS_ACROSS_NECK", "check_elements_across_neck", "check_out_folder",
+           "progress_console", "register", "resolve_mechanism"]
+
+# Beyond this the 2D mesh of the larger examples passes 10^6 DOFs (and gmsh's memory grows without bound as the
+# element size goes to zero); a converged hinge stiffness needs about 8.
+MAX_ELEMENTS_ACROSS_NECK = 50.0
+
+
+# the numbers alone mislead: a mode that hardly moves a port shows a huge mass there (tonnes for a 20 g part)
+EFFECTIVE_MASS_DEFINITION = ("effective mass at a port: 1 / phi^2, phi the port's motion along its direction in "
+                             "the mass-normalised mode (the mass of a one-DOF oscillator at the port with that "
+                             "mode's frequency); large when the mode hardly moves the port")
+
+
+def progress_console(json_output: bool):
+    """Where progress goes: the terminal, or with ``--json`` standard error (standard output carries the JSON).
+
+    A 3D model takes minutes; with ``--json`` it once ran with no sign of life. Progress is transient, so a
+    standard error that is a file or a pipe receives nothing.
+    """
+    from rich.console import Console
+
+    return Console(stderr=True, highlight=False) if json_output else console
+
+
+def check_elements_across_neck(value: float | None) -> None:
+    """Refuse a neck density outside [1, MAX_ELEMENTS_ACROSS_NECK] (NaN and inf too), naming the value."""
+    if value is not None and not 1 <= value <= MAX_ELEMENTS_ACROSS_NECK:
+        raise InputError(f"--elements-across-neck {value:g}: must be a number from 1 to "
+                         f"{MAX_ELEMENTS_ACROSS_NECK:g}")
+
+
+def check_out_folder(out: Path | None) -> None:
+    """Refuse an ``--out`` that is an existing file before any computation, not after minutes of it."""
+    if out is not None and Path(out).exists() and not Path(out).is_dir():
+        raise InputError(f"--out {out}: exists and is not a folder")
 
 
 class Idealization(StrEnum):
@@ -49,8 +84,9 @@ def register(app: typer.Typer) -> None:
         idealization: Idealization = typer.Option(Idealization.plane_stress, "--idealization",
                                                   help="plane-stress, plane-strain or 3d (extruded plate)."),
         modes: int = typer.Option(6, "--modes", min=1, help="Number of modes."),
-        elements_across_neck: float = typer.Option(4.0, "--elements-across-neck", min=1.0,
-                                                   help="Elements across the thinnest section of each neck."),
+        elements_across_neck: float = typer.Option(4.0, "--elements-across-neck",
+                                                   help="Elements across the thinnest section of each neck "
+                                                        f"(1 to {MAX_ELEMENTS_ACROSS_NECK:g})."),
         calculix: bool = typer.Option(False, "--calculix", help="Cross-check the frequencies with CalculiX."),
         json_output: bool = typer.Option(False, "--json", help="Print machine-readable results (SI units)."),
         out: Path | None = typer.Option(None, "--out", help="Folder for figures, VTU and the CalculiX deck."),
@@ -61,13 +97,15 @@ def register(app: typer.Typer) -> None:
         from .. import fem as fe
         from ..fem import calculix as cx
 
+        check_elements_across_neck(elements_across_neck)
+        check_out_folder(out)
         mech = resolve_mechanism(file)
         ideal = idealization.value
         if calculix and cx.ccx_path() is None:
             raise InputError("--calculix: CalculiX (ccx) is not installed (Debian: apt-get install calculix-ccx)")
         tasks: dict = {}
         with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
-                      console=console, transient=True, disable=json_output) as progress:
+                      console=progress_console(json_output), transient=True) as progress:
             report = _progress_reporter(progress, tasks)
             m = fe.mesh(mech, elements_across_neck=elements_across_neck, progress=report,
                         dim=3 if ideal == "3d" else 2)
@@ -90,7 +128,8 @@ def register(app: typer.Typer) -> None:
             "modes": [{"mode": i + 1, "frequency": float(f), "damping_ratio": float(z),
                        "effective_mass": {p: float(v[i]) for p, v in result.effective_mass.items()}}
                       for i, (f, z) in enumerate(zip(result.frequencies, result.damping_ratios, strict=True))],
-            "assumptions": list(result.assumptions),
+            "units": {"frequency": "Hz", "damping_ratio": "1", "effective_mass": "kg"},
+            "assumptions": [*result.assumptions, EFFECTIVE_MASS_DEFINITION],
         }
         if check is not None:
             data["calculix"] = {k: v for k, v in check.items() if k != "deck"}

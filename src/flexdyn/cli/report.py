@@ -35,13 +35,15 @@ def register(app: typer.Typer) -> None:
         """Write an HTML report comparing every method on a mechanism, with figures, tables and assumptions."""
         from ..outputs import output_folder
         from ..report import write_mechanism_report
-        from .compare import run_comparison
+        from .compare import run_comparison, stage_printer
+        from .fem import check_out_folder
+
+        check_out_folder(out)
 
         result = run_comparison(file, measured, zeta=zeta, coarse_step=coarse_step, duration=duration,
                                 output=output, fem=not no_fem, fem_3d=fem_3d,
                                 elements_across_neck=elements_across_neck,
-                                progress=None if json_output else
-                                (lambda stage: console.print(f"[dim]{escape(stage)} ...[/dim]")))
+                                progress=stage_printer(json_output))
         with output_folder(out) as staging:
             if not json_output:
                 console.print("[dim]figures and HTML ...[/dim]")

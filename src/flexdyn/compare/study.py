@@ -303,12 +303,19 @@ def _select_modes(result: ModalResult, index) -> ModalResult:
                        result.model, result.assumptions, result.details)
 
 
-def _first_moving_mode(port_shape: np.ndarray) -> int:
-    """Index of the lowest mode that moves the port (more than 1e-6 of the largest port motion of any mode)."""
+#: A mode "moves" a port when its mass-normalised port motion is above this fraction of the largest among the
+#: modes (an effective mass at most 10^6 times the smallest). In a symmetric FE mechanism a mode that should not
+#: move the output still does so by mesh asymmetry, about 1e-5 of the others (the bridge amplifier's first mode);
+#: the 1e-6 used before picked that mode for the FE free decay, a different mode from the PRB's.
+MOVING_MODE_FRACTION = 1e-3
+
+
+def _first_moving_mode(port_shape: np.ndarray, fraction: float = MOVING_MODE_FRACTION) -> int:
+    """Index of the lowest mode that moves the port (more than ``fraction`` of the largest port motion)."""
     magnitude = np.abs(port_shape)
     if magnitude.size == 0 or not magnitude.max() > 0:
         raise InputError("no mode moves the output port: choose another --output")
-    return int(np.flatnonzero(magnitude > 1e-6 * magnitude.max())[0])
+    return int(np.flatnonzero(magnitude > fraction * magnitude.max())[0])
 
 
 def _first_modes(result: ModalResult, count: int) -> ModalResult:

@@ -131,8 +131,9 @@ def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | No
     -------
     FEMesh
     """
-    if not elements_across_neck >= 1:
-        raise InputError(f"elements across the neck = {elements_across_neck}, must be >= 1")
+    # inf would ask gmsh for zero-size elements: it never finishes and exhausts the memory
+    if not (elements_across_neck >= 1 and np.isfinite(elements_across_neck)):
+        raise InputError(f"elements across the neck = {elements_across_neck}, must be a finite number >= 1")
     geo.check_meshable(mech)
     zones = [geo.hinge_zone(h) for h in mech.hinges]
     body_size = float(body_size) if body_size is not None else _default_body_size(mech)
