@@ -27,8 +27,7 @@ import warnings
 import numpy as np
 
 from flexdyn.errors import InputError
-from flexdyn.identify import crlb, identify, synthetic
-from flexdyn.identify._relations import pole_from_modal
+from flexdyn.identify import identify, synthetic
 
 METHODS = ("nls", "pencil", "logdec-paper", "logdec", "logdec-regression", "hilbert", "half-power")
 
@@ -70,12 +69,7 @@ def study(make, runs, seed):
     for _ in range(runs):
         record = make(rng)
         truth = record.truth
-        n0 = round(record.onset_time / record.dt)
-        t = np.arange(record.signal.size - n0) * record.dt
-        sig, om = pole_from_modal([m.frequency for m in truth], [m.damping_ratio for m in truth])
-        amp = np.array([m.amplitude for m in truth])
-        ph = np.array([m.phase for m in truth])
-        bounds.append(crlb(t, sig, om, amp * np.cos(ph), -amp * np.sin(ph), record.noise_std).damping_ratio_std[0])
+        bounds.append(synthetic.truth_crlb(record).damping_ratio_std[0])
         for method in METHODS:
             start = time.perf_counter()
             try:

@@ -1,4 +1,4 @@
-"""Write results: a folder completely or not at all, and JSON of numpy-laden data.
+"""Files at the edges: text read with clear errors, a results folder written completely or not at all, JSON.
 
 Results go first into a hidden staging folder beside the target; only when everything has been written are the
 files moved into place (``os.replace`` is atomic per file on one file system). A failure half-way leaves the
@@ -31,7 +31,7 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["jsonable", "output_folder", "write_json"]
+__all__ = ["jsonable", "output_folder", "read_text", "write_json"]
 
 
 @contextlib.contextmanager
@@ -90,3 +90,18 @@ def jsonable(value: Any) -> Any:
 def write_json(path: str | os.PathLike, data: Any) -> None:
     """Write ``data`` as indented JSON, through :func:`jsonable` (SI numbers, NaN and inf as null)."""
     Path(path).write_text(json.dumps(jsonable(data), indent=2))
+
+
+def read_text(path: str | os.PathLike, label: str | None = None) -> str:
+    """The UTF-8 text of ``path``; a missing, unreadable or binary file is an :class:`InputError` that names it.
+
+    ``label`` is how the message names the file (default: its path), e.g. ``"signal file x.csv"``.
+    """
+    path = Path(path)
+    label = str(path) if label is None else label
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"{label}: is not a UTF-8 text file ({error.reason} at byte {error.start})") from None
+    except OSError as error:
+        raise InputError(f"{label}: cannot be read ({error.strerror})") from None

@@ -22,6 +22,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
+from ..outputs import read_text
 from ..units import to_si
 from ._common import console, print_json
 
@@ -36,13 +37,7 @@ _KINDS = {"step": 1, "pulse": 2, "harmonic": 2, "initial-displacement": 1, "init
 def read_signal(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """Two numeric columns (time in s, force in N) from a CSV file; a header line is skipped."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as error:
-        raise InputError(f"signal file {path}: is not a UTF-8 text file ({error.reason} at byte {error.start})") \
-            from None
-    except OSError as error:
-        raise InputError(f"signal file {path}: cannot be read ({error.strerror})") from None
+    text = read_text(path, f"signal file {path}")
     rows = []
     for number, line in enumerate(csv.reader(text.splitlines()), start=1):
         if not line or not "".join(line).strip() or line[0].lstrip().startswith("#"):

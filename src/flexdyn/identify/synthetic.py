@@ -41,6 +41,7 @@ __all__ = [
     "monte_carlo",
     "paper_record",
     "paper_vs_ours",
+    "truth_crlb",
 ]
 
 #: the paper's measured values (f_d and zeta before/after the damping material)
@@ -294,6 +295,20 @@ def paper_vs_ours(record: Record | None = None, methods=("logdec-paper", "nls"),
     return EstimatorComparison(record=record, results=results, truth=tuple(truth), mode_frequency=float(target))
 
 
+def truth_crlb(record: SyntheticRecord):
+    """The exact Cramer-Rao bound of a synthetic record at its truth (every mode, offset estimated), over the
+    samples from the onset on; a :class:`~flexdyn.identify.crlb.ModalBound`."""
+    from .crlb import crlb
+
+    truth = record.truth
+    n0 = round(record.onset_time / record.dt)
+    t = np.arange(record.signal.size - n0) * record.dt
+    sigma, omega = pole_from_modal([m.frequency for m in truth], [m.damping_ratio for m in truth])
+    amplitude = np.array([m.amplitude for m in truth])
+    phase = np.array([m.phase for m in truth])
+    return crlb(t, sigma, omega, amplitude * np.cos(phase), -amplitude * np.sin(phase), record.noise_std)
+
+
 def monte_carlo(
     make_record,
     methods=("nls",),
@@ -308,7 +323,6 @@ def monte_carlo(
     ``std`` (of zeta-hat), ``crlb`` (mean bound), ``ratio`` (std / crlb), ``failures`` (runs that raised).
     """
     from .core import identify
-    from .crlb import crlb
 
     rng = np.random.default_rng(seed)
     estimates = {m: [] for m in methods}
@@ -321,13 +335,7 @@ def monte_carlo(
         goal = truth[0].frequency if target is None else target
         true_mode = min(truth, key=lambda m: abs(m.frequency - goal))
         true_zeta = true_mode.damping_ratio
-        # the exact bound for this record's truth (all modes, offset estimated), samples from the onset
-        n0 = round(record.onset_time / record.dt)
-        t = np.arange(record.signal.size - n0) * record.dt
-        sig, om = pole_from_modal([m.frequency for m in truth], [m.damping_ratio for m in truth])
-        amp = np.array([m.amplitude for m in truth])
-        ph = np.array([m.phase for m in truth])
-        bound = crlb(t, sig, om, amp * np.cos(ph), -amp * np.sin(ph), record.noise_std)
+        bound = truth_crlb(record)
         k = truth.index(true_mode)
         bounds.append(bound.damping_ratio_std[k])
         for method in methods:

@@ -55,6 +55,7 @@ from pydantic import BaseModel, ValidationError
 
 from ..errors import InputError
 from ..materials import PRESETS, Material, material
+from ..outputs import read_text
 from ..units import to_si
 from . import geometry, schema, validation
 from .model import (
@@ -144,13 +145,7 @@ def load(path: str | Path, *, hinge_model: str | None = None) -> Mechanism:
 
 def load_file(path: Path, *, source: str, hinge_model: str | None = None) -> Mechanism:
     """Load the file ``path`` (which must exist); ``source`` goes to ``Mechanism.source``."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as error:
-        raise InputError(f"{path}: is not a UTF-8 text file ({error.reason} at byte {error.start})") \
-            from None
-    except OSError as error:
-        raise InputError(f"{path}: cannot be read ({error.strerror})") from None
+    text = read_text(path)
     return loads(text, source=source, hinge_model=hinge_model, where=str(path))
 
 
