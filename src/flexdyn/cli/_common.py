@@ -14,7 +14,7 @@ from ..outputs import jsonable
 __all__ = ["console", "print_json"]
 
 # Piped or captured output has no terminal width; 120 columns keeps the wide tables (errata, comparisons) readable.
-console = Console(highlight=False, width=None if sys.stdout.isatty() or "COLUMNS" in os.environ else 120)
+console = Console(highlight=False, markup=False, width=None if sys.stdout.isatty() or "COLUMNS" in os.environ else 120)
 
 
 def print_json(data: Any) -> None:

@@ -52,8 +52,8 @@ def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -
 
 
 def _print(data: dict) -> None:
-    console.print(f"[bold]{escape(data['mechanism'])}[/bold]  ({escape(data['source'])})")
-    coordinates = escape(", ".join(data["coordinates"][:6]) + (" ..." if data["dof"] > 6 else ""))
+    console.print(f"[bold]{escape(data['mechanism'])}[/bold]  ({escape(data['source'])})", markup=True)
+    coordinates = ", ".join(data["coordinates"][:6]) + (" ..." if data["dof"] > 6 else "")
     console.print(f"hinge model: {data['hinge_model']}   degrees of freedom: {data['dof']}   "
                   f"coordinates: {coordinates}")
     table = Table(title="Modes", show_edge=False)
@@ -62,7 +62,7 @@ def _print(data: dict) -> None:
     table.add_column("zeta", justify="right")
     ports = list(data["modes"][0]["effective_mass"]) if data["modes"] else []
     for p in ports:
-        table.add_column(escape(f"m_eff[{p}] (kg)"), justify="right")
+        table.add_column(f"m_eff[{p}] (kg)", justify="right")
     for i, mode in enumerate(data["modes"][:12]):
         cells = [str(i + 1), f"{mode['frequency']:.5g}", f"{mode['damping_ratio']:.4g}"]
         cells += [f"{mode['effective_mass'][p]:.4g}" for p in ports]
@@ -73,14 +73,14 @@ def _print(data: dict) -> None:
     if "K_eq" in data:
         unit_k, unit_j = ("N m/rad", "kg m^2") if data["unit"] == "rad" else ("N/m", "kg")
         console.print(f"K_eq = {data['K_eq']:.6g} {unit_k}   J_eq = {data['J_eq']:.6g} {unit_j}   about "
-                      f"{escape(data['coordinate'])};  f_n = {data['natural_frequency']:.5g} Hz")
+                      f"{data['coordinate']};  f_n = {data['natural_frequency']:.5g} Hz")
         kt = Table(title="K_eq = sum K_i (d theta_i/dq)^2", show_edge=False)
         q_unit = data["unit"]
         for c in ("element", "K_i", "d theta_i/dq", "coefficient", f"contribution ({unit_k})", "share"):
             kt.add_column(c, justify="right")
         for name, part in data["K_eq_breakdown"].items():
             own = ("N/m", "m") if name.startswith("actuator ") else ("N m/rad", "rad")
-            kt.add_row(escape(name), f"{part['stiffness']:.6g} {own[0]}", f"{part['ratio']:.5g} {own[1]}/{q_unit}",
+            kt.add_row(name, f"{part['stiffness']:.6g} {own[0]}", f"{part['ratio']:.5g} {own[1]}/{q_unit}",
                        f"{part['coefficient']:.5g}", f"{part['contribution']:.6g}",
                        f"{100 * part['contribution'] / data['K_eq']:.1f} %")
         console.print(kt)
@@ -89,19 +89,19 @@ def _print(data: dict) -> None:
         jt.add_column(f"contribution ({unit_j})", justify="right")
         jt.add_column("share", justify="right")
         for name, value in data["J_eq_breakdown"].items():
-            jt.add_row(escape(name), f"{value:.6g}", f"{100 * value / data['J_eq']:.1f} %")
+            jt.add_row(name, f"{value:.6g}", f"{100 * value / data['J_eq']:.1f} %")
         console.print(jt)
     if "static" in data:
         st = data["static"]
-        console.print("[bold]Static[/bold] (every other port free)")
+        console.print("[bold]Static[/bold] (every other port free)", markup=True)
         for p, k in st["port_stiffness"].items():
             stroke = st["stroke"].get(p)
             extra = f"   stroke {stroke * 1e6:.4g} um (safety factor {st['load']['safety_factor']:g})" \
                 if stroke else ""
-            console.print(f"  port {escape(p)}: stiffness {k:.6g} N/m{extra}")
+            console.print(f"  port {p}: stiffness {k:.6g} N/m{extra}")
         for key, value in st["amplification"].items():
-            console.print(f"  amplification {escape(key)}: {value:.6g}")
-    console.print("assumptions: " + escape("; ".join(data["assumptions"])))
+            console.print(f"  amplification {key}: {value:.6g}")
+    console.print("assumptions: " + "; ".join(data["assumptions"]))
 
 
 def _figures(folder: Path, model, modes) -> list[str]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from ._common import console, print_json
@@ -45,7 +46,7 @@ def register(app: typer.Typer) -> None:
         if json:
             print_json(summary)
             return
-        console.print(f"[bold]{mech.name}[/] ({mech.source}): valid")
+        console.print(f"[bold]{escape(mech.name)}[/] ({escape(mech.source)}): valid", markup=True)
         console.print(f"material {mech.material.name}, plate {mech.thickness * 1e3:g} mm, "
                       f"Grübler mobility {summary['dof_grubler']}, {mech.damping.description}")
         if mech.bodies:

@@ -35,7 +35,7 @@ def stage_printer(json_output: bool):
     target = progress_console(json_output)
     if json_output and not target.is_terminal:
         return None
-    return lambda stage: target.print(f"[dim]{escape(stage)} ...[/dim]")
+    return lambda stage: target.print(f"[dim]{escape(stage)} ...[/dim]", markup=True)
 
 
 def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] | None = None,
@@ -73,13 +73,13 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
 
 def _print(result) -> None:
     mech = result.mechanism
-    console.print(f"[bold]{escape(mech.name)}[/bold]  ({escape(mech.source)})")
+    console.print(f"[bold]{escape(mech.name)}[/bold]  ({escape(mech.source)})", markup=True)
     table = result.modes
     reference = _NAMES.get(table.reference, table.reference)
     modes = Table(title=f"Natural frequencies (Hz), difference against {reference}", show_edge=False)
     modes.add_column("mode", justify="right")
     for name in table.sources:
-        modes.add_column(escape(_NAMES.get(name, name)), justify="right")
+        modes.add_column(_NAMES.get(name, name), justify="right")
     rows = table.rows()
     for entry in rows:
         cells = [str(entry["mode"])]
@@ -95,27 +95,27 @@ def _print(result) -> None:
         damping = [f"{_NAMES.get(k, k)} {v['damping_ratio']:.4g}"
                    + (f" ± {v['damping_ratio_std']:.2g}" if v.get("damping_ratio_std") is not None else "")
                    for k, v in rows[0].items() if k != "mode"]
-        console.print("damping ratio of mode 1: " + escape(", ".join(damping)))
+        console.print("damping ratio of mode 1: " + ", ".join(damping))
     for name, reason in result.skipped.items():
-        console.print(f"[yellow]not run[/yellow] {escape(_NAMES.get(name, name))}: {escape(reason)}")
+        console.print(f"[yellow]not run[/yellow] {escape(_NAMES.get(name, name))}: {escape(reason)}", markup=True)
     for dyn in result.dynamics:
         has_fem = dyn.fem is not None
         title = (f"Free decay at {result.output}, ζ = {dyn.zeta:.4g}, T_d = {dyn.damped_period:.6g} s: "
                  f"{dyn.label} and {'FE' if has_fem else 'no FE'} against the closed form")
-        peaks = Table(title=escape(title), show_edge=False)
+        peaks = Table(title=title, show_edge=False)
         for column in ["k", "t (s)", f"v ({dyn.velocity_unit})", "Δt/T_d", "Δv/v",
                        *(["FE Δt/T_d", "FE Δv/v"] if has_fem else [])]:
-            peaks.add_column(escape(column), justify="right")
+            peaks.add_column(column, justify="right")
         for row in dyn.rows():
             peaks.add_row(str(row["period"]), f"{row['time_closed_form']:.6f}",
                           f"{row['velocity_closed_form']:.5g}", f"{row['time_error']:.2e}",
                           f"{row['velocity_error']:.2e}",
                           *([f"{row['time_error_fem']:.3g}", f"{row['velocity_error_fem']:.3g}"] if has_fem else []))
         console.print(peaks)
-        console.print(f"  numerical: {escape(dyn.numerical.method)}; drift {dyn.drift():.2e} of a period per "
+        console.print(f"  numerical: {dyn.numerical.method}; drift {dyn.drift():.2e} of a period per "
                       "period")
         if has_fem:
-            console.print(f"  FE: {escape(dyn.fem.method)}; drift {dyn.drift('fem'):.3g} of a period per period "
+            console.print(f"  FE: {dyn.fem.method}; drift {dyn.drift('fem'):.3g} of a period per period "
                           "(a different natural frequency, not an integration error)")
 
 
@@ -196,4 +196,4 @@ def register(app: typer.Typer) -> None:
         else:
             _print(result)
             if files:
-                console.print(f"wrote {len(files)} files to {escape(str(out))}")
+                console.print(f"wrote {len(files)} files to {out}")

@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.text import Text
 
 from ..errors import InputError
 from ..outputs import write_json
@@ -93,15 +94,15 @@ def _print_results(label, results, summaries):
                                   f"{result.residual_std:.3g}", result))
         for assumption in result.assumptions:
             if assumption not in shared:
-                console.print(f"  assumed: {escape(assumption)}")
+                console.print(f"  assumed: {assumption}")
         if result.dropped:
             console.print(f"  {len(result.dropped)} candidate(s) not reported (reasons in --json 'dropped')")
         for warning in result.warnings:
-            console.print(f"  [yellow]warning[/yellow]: {escape(warning)}")
+            console.print(f"  [yellow]warning[/yellow]: {escape(warning)}", markup=True)
     if shared:
         console.print(f"{label}assumed{' for every record' if len(results) > 1 else ''}:")
         for assumption in shared:
-            console.print(f"  {escape(assumption)}")
+            console.print(f"  {assumption}")
     if len(results) > 1:
         console.print(_summary_table(f"{label}across {len(results)} records", summaries))
 
@@ -218,7 +219,7 @@ def register(app: typer.Typer) -> None:
         if after:
             _print_results("after: ", after, summary_after)
             c = comparison
-            console.rule(f"[bold]before -> after, mode near {c.frequency:.5g} Hz")
+            console.rule(Text(f"before -> after, mode near {c.frequency:.5g} Hz", style="bold"))
             console.print(f"  zeta {sum(c.zeta_before) / len(c.zeta_before):.5g} -> "
                           f"{sum(c.zeta_after) / len(c.zeta_after):.5g}: ratio {c.zeta_ratio:.4g}, "
                           f"{c.confidence:.0%} CI [{c.zeta_ratio_ci[0]:.4g}, {c.zeta_ratio_ci[1]:.4g}] "

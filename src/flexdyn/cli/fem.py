@@ -33,7 +33,7 @@ def progress_console(json_output: bool):
     """
     from rich.console import Console
 
-    return Console(stderr=True, highlight=False) if json_output else console
+    return Console(stderr=True, highlight=False, markup=False) if json_output else console
 
 
 def check_elements_across_neck(value: float | None) -> None:
@@ -104,7 +104,7 @@ def register(app: typer.Typer) -> None:
         if calculix and cx.ccx_path() is None:
             raise InputError("--calculix: CalculiX (ccx) is not installed (Debian: apt-get install calculix-ccx)")
         tasks: dict = {}
-        with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(),
+        with Progress(SpinnerColumn(), TextColumn("{task.description}", markup=False), TimeElapsedColumn(),
                       console=progress_console(json_output), transient=True) as progress:
             report = _progress_reporter(progress, tasks)
             m = fe.mesh(mech, elements_across_neck=elements_across_neck, progress=report,

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 import typer
+from rich.markup import escape
 
 from ..errors import InputError
 from ..hinges import (
@@ -177,7 +178,7 @@ def _print_report(data: dict) -> None:
     p = data["profile"]
     shown = ", ".join(f"{k} = {p[k] * 1e3:.6g} mm" for k in PROFILE_TYPES[p["type"]])
     m = data["material"]
-    console.print(f"[bold]{p['type']} hinge[/bold]: {shown}, b = {p['b'] * 1e3:.6g} mm")
+    console.print(f"[bold]{p['type']} hinge[/bold]: {escape(shown)}, b = {p['b'] * 1e3:.6g} mm", markup=True)
     console.print(f"material: {m['name']} (E = {m['E'] / 1e9:.6g} GPa, nu = {m['nu']:.6g}); "
                   f"modulus: {data['modulus']}")
 

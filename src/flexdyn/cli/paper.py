@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
+from rich.text import Text
 
 from ._common import console, print_json
 
@@ -19,9 +21,9 @@ def _print_report(report, out: Path | None = None) -> None:
 
     from ..paper import CITATION
 
-    console.print(f"[bold]The seed paper reproduced[/bold]: {CITATION}")
+    console.print(f"[bold]The seed paper reproduced[/bold]: {escape(CITATION)}", markup=True)
     for section in report.sections:
-        console.rule(f"[bold]{section.title}")
+        console.rule(Text(section.title, style="bold"))
         for line in section.summary:
             console.print(f"  {line}")
         for table in section.tables:
@@ -43,7 +45,7 @@ def _print_report(report, out: Path | None = None) -> None:
 
 def _print_study(study, out: Path) -> None:
     _print_report(study.paper)
-    console.rule("[bold]The whole study: drawn lever, PRB and FE, emulated experiment, Table 5 redone")
+    console.rule(Text("The whole study: drawn lever, PRB and FE, emulated experiment, Table 5 redone", style="bold"))
     for line in study.summary():
         console.print(f"  {line}")
     console.print(f"report: {out / 'report.html'} (self-contained HTML), with results.json, figures/, "
@@ -83,7 +85,7 @@ def register(app: typer.Typer) -> None:
 
         from ..report import paper_study
 
-        progress = Console(stderr=True)
+        progress = Console(stderr=True, markup=False)
         with output_folder(out) as staging, progress.status("paper study") as status:
             study = paper_study(staging, progress=lambda stage: status.update(f"paper study: {stage}"))
         if as_json:

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
-from rich.markup import escape
 
 from ._common import console, print_json
 
@@ -46,7 +45,7 @@ def register(app: typer.Typer) -> None:
                                 progress=stage_printer(json_output))
         with output_folder(out) as staging:
             if not json_output:
-                console.print("[dim]figures and HTML ...[/dim]")
+                console.print("[dim]figures and HTML ...[/dim]", markup=True)
             write_mechanism_report(result, staging)
             files = sorted(str(p.relative_to(staging)) for p in staging.rglob("*") if p.is_file())
         html = Path(out) / "report.html"
@@ -54,5 +53,5 @@ def register(app: typer.Typer) -> None:
             print_json({"report": str(html), "files": [str(Path(out) / f) for f in files],
                         "modes": result.modes.rows(), "skipped": result.skipped})
         else:
-            console.print(f"wrote {escape(str(html))} and {len(files) - 1} more files "
+            console.print(f"wrote {html} and {len(files) - 1} more files "
                           f"(results.json, figures/); open the HTML in any browser, no network needed")

@@ -219,23 +219,23 @@ def register(app: typer.Typer) -> None:
             print_json(data)
             return
         console.print(f"[bold]{escape(mech.name)}[/bold]: {escape(', '.join(data['excitations']))}; {total:.4g} s, "
-                      f"{samples} samples")
+                      f"{samples} samples", markup=True)
         for label, method in data["methods"].items():
-            console.print(f"  {label}: {escape(method)}")
+            console.print(f"  {label}: {method}")
         for warning in warnings:
-            console.print(f"  [bold]warning[/bold]: {escape(warning)}")
+            console.print(f"  [bold]warning[/bold]: {escape(warning)}", markup=True)
         table = Table(show_edge=False)
         for c in ("model", "channel", "max |x|", "max |v|", "max |a|", "x(end)"):
             table.add_column(c, justify="right")
         for row in data["channels"]:
             u = row["unit"]
-            table.add_row(row["model"], escape(row["channel"]), f"{row['max_abs_displacement']:.5g} {u}",
+            table.add_row(row["model"], row["channel"], f"{row['max_abs_displacement']:.5g} {u}",
                           f"{row['max_abs_velocity']:.5g} {u}/s", f"{row['max_abs_acceleration']:.5g} {u}/s^2",
                           f"{row['final_displacement']:.5g} {u}")
         console.print(table)
         if nonlinear:
             for c, v in data["nonlinear_vs_linear"].items():
-                console.print(f"  nonlinear vs linear at {escape(c)}: max difference {100 * v:.3g} % of the "
+                console.print(f"  nonlinear vs linear at {c}: max difference {100 * v:.3g} % of the "
                               "linear peak")
         if out is not None:
             console.print(f"wrote {len(data['files'])} files to {out}")
