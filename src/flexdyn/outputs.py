@@ -1,27 +1,67 @@
-"""Files at the edges: text read with clear errors, a results folder written completely or not at all, JSON.
+"""Files at the edges: text read with clear errors, a results folder published completely or not at all, JSON.
 
-Results go first into a hidden staging folder beside the target; only when everything has been written are the
-files moved into place (``os.replace`` is atomic per file on one file system). A failure half-way leaves the
-target as it was.
+A results folder (``--out DIR``) is published by :func:`output_folder` in one step: whatever happens to the run
+(an error, Ctrl-C, ``kill -9``, a second run into the same folder), DIR is at every instant either absent, or as
+it was, or complete.
+
+* Claim. A lock file ``.DIR.flexdyn-lock`` beside DIR is taken with ``fcntl.flock``; while a run holds it, another
+  run into the same DIR is refused with an :class:`~flexdyn.errors.InputError`. The kernel drops the lock when its
+  process ends, even by SIGKILL, so a lock file left behind is free: the next run into DIR reuses it and removes
+  it. :func:`check_target` takes the claim before the computation (every command with ``--out`` calls it
+  first); :func:`output_folder` lets it go when it is done, and so does the end of the process.
+* Stage. The caller writes into ``.DIR.flexdyn-XXXXXXXX/new``, a work folder beside DIR (one file system, so a
+  rename moves it); ``owner.json`` there names the process (pid, start time, host and pid namespace).
+* Publish. A marker ``.flexdyn-output`` listing every file is added, then two renames: DIR (when it exists) to
+  the work folder's ``old``, and ``new`` to DIR; Ctrl-C, SIGTERM and SIGHUP wait until both are done; the old
+  folder is then deleted. Between the two renames (two system calls) DIR is absent, which the rule above allows.
+  Linux's ``renameat2(RENAME_EXCHANGE)`` would close that gap, but it is reachable only through ctypes, Linux
+  only, and refused by some file systems (NFS among them), so it would need this path as a fallback anyway; it is
+  not used. A run killed in the gap leaves the old folder in its work folder, and the next run into DIR puts it
+  back before anything else.
+* Clean up. Each run removes the work folders that runs now over left in the parent: those of DIR itself (this
+  run holds DIR's lock, so their run is over) and those whose process on this host (and pid namespace) is gone.
+  Work folders of other hosts are left alone.
+
+flexdyn never deletes a file it did not write: an existing DIR is replaced only if it is empty or its marker lists
+every file in it (operating-system metadata such as ``.DS_Store`` aside). Any other DIR is refused, naming a few
+of its files: choose another ``--out`` or move them away. The checks are made before the computation
+(:func:`check_target`) and again just before DIR is replaced. Durability after a power cut is not promised (no
+fsync).
 
 Examples
 --------
 >>> import tempfile, pathlib
->>> target = pathlib.Path(tempfile.mkdtemp()) / "out"
->>> with output_folder(target) as staging:
-...     _ = (staging / "a.txt").write_text("hello")
->>> (target / "a.txt").read_text()
-'hello'
+>>> parent = pathlib.Path(tempfile.mkdtemp())
+>>> with output_folder(parent / "out") as staging:
+...     _ = (staging / "a.txt").write_text("first")
+>>> with output_folder(parent / "out") as staging:
+...     _ = (staging / "b.txt").write_text("second")
+>>> sorted(p.name for p in (parent / "out").iterdir())  # replaced as a whole; the marker lists b.txt
+['.flexdyn-output', 'b.txt']
+>>> sorted(p.name for p in parent.iterdir())  # no work folder, no lock left behind
+['out']
+>>> (parent / "mine").mkdir()
+>>> _ = (parent / "mine" / "notes.txt").write_text("the user's")
+>>> check_target(parent / "mine")
+Traceback (most recent call last):
+    ...
+flexdyn.errors.InputError: --out .../mine: holds 1 file flexdyn did not write (notes.txt); ...
 """
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import json
 import math
 import os
+import re
 import shutil
+import signal
+import socket
 import tempfile
+import threading
+import time
 from collections.abc import Iterator
 from dataclasses import asdict, is_dataclass
 from pathlib import Path
@@ -31,32 +71,340 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["jsonable", "output_folder", "read_text", "write_json"]
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: no lock, the rest still holds
+    fcntl = None
+
+__all__ = ["MARKER", "check_target", "jsonable", "output_folder", "read_text", "write_json"]
+
+MARKER = ".flexdyn-output"
+"""Name of the file, in every folder flexdyn publishes, that lists the files flexdyn wrote there (JSON)."""
+
+_OWNER = "owner.json"
+_OS_METADATA = frozenset({".DS_Store", "Thumbs.db", "desktop.ini"})
+_PSEUDO_FILE_SYSTEMS = (Path("/proc"), Path("/sys"))
+_WORK_NAME = re.compile(r"\.(?P<target>.+)\.flexdyn-[a-z0-9_]{8}")
+_LOCK_PATIENCE = 0.5  # s; a run that is ending holds its lock a moment after removing the file
+_CLAIMS: dict[Path, tuple[Path, int, bool]] = {}  # target -> (lock file, its descriptor, locked by the kernel)
+
+
+def check_target(path: str | os.PathLike | None, option: str = "--out") -> Path | None:
+    """Refuse a results folder that cannot be published, before any computation; then claim it for this run.
+
+    Each refusal is an :class:`InputError` naming ``option``, the path and the rule: an empty path, the current
+    folder or one containing it, a path under /proc or /sys, an existing file, a parent that is a file or cannot be
+    written, a folder with files flexdyn did not write (see the module docstring), and a folder another run is
+    writing. Missing parent folders are created. The claim (a lock) lasts until :func:`output_folder` on the same
+    path is done, or the process ends.
+
+    Parameters
+    ----------
+    path : str or os.PathLike or None
+        The results folder; ``None`` (no ``--out`` given) checks nothing.
+    option : str
+        How messages name the setting.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The absolute path of the folder, symbolic links resolved.
+    """
+    if path is None:
+        return None
+    return _check(path, option)[0]
 
 
 @contextlib.contextmanager
 def output_folder(target: str | os.PathLike) -> Iterator[Path]:
-    """Yield a staging folder; on success move its contents into ``target`` (created if needed)."""
-    target = Path(target)
-    if target.exists() and not target.is_dir():
-        raise InputError(f"--out {target}: exists and is not a folder")
-    parent = target.resolve().parent
+    """Yield an empty staging folder; when the block ends without an error, publish it as ``target`` in one step.
+
+    ``target`` is checked and claimed as by :func:`check_target`; an existing ``target`` is replaced as a whole
+    (see the module docstring). On an error in the block, ``target`` stays as it was and the staging folder is
+    deleted.
+    """
+    resolved, shown = _check(target, "--out")
     try:
-        parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(prefix=f".{target.name}-", dir=parent))
-    except OSError as error:
-        raise InputError(f"--out {target}: cannot write there ({error.strerror})") from None
-    try:
-        yield staging
-        target.mkdir(exist_ok=True)
-        for path in sorted(staging.rglob("*")):
-            destination = target / path.relative_to(staging)
-            if path.is_dir():
-                destination.mkdir(exist_ok=True)
-            else:
-                os.replace(path, destination)
+        _remove_stale(resolved)
+        work = _new_work_folder(resolved, shown)
+        try:
+            yield work / "new"
+            _publish(work, resolved, shown)
+        finally:
+            _put_back(work, resolved)
+            shutil.rmtree(work, ignore_errors=True)
     finally:
-        shutil.rmtree(staging, ignore_errors=True)
+        _release(resolved)
+
+
+def _check(path: str | os.PathLike, option: str) -> tuple[Path, str]:
+    shown = os.fspath(path)
+    if shown == "":
+        raise InputError(f"{option}: is empty; give the folder to write, e.g. {option} results")
+    try:
+        target, cwd = Path(shown).resolve(), Path.cwd().resolve()
+        is_file = target.exists() and not target.is_dir()
+    except OSError as error:
+        raise InputError(f"{option} {shown}: cannot be looked at ({error.strerror})") from None
+    if target == cwd or target in cwd.parents:
+        raise InputError(f"{option} {shown}: is the current folder or contains it (an empty {option} means the "
+                         f"current folder too); give a folder of its own, e.g. {option} results")
+    for pseudo in _PSEUDO_FILE_SYSTEMS:
+        if target == pseudo or pseudo in target.parents:
+            raise InputError(f"{option} {shown}: is under {pseudo}, a kernel file system where no results can be "
+                             "stored")
+    if is_file:
+        raise InputError(f"{option} {shown}: exists and is not a folder")
+    _refuse_foreign(target, shown, option)
+    _make_parent(target, shown, option)
+    _claim(target, shown, option)
+    return target, shown
+
+
+def _refuse_foreign(target: Path, shown: str, option: str) -> None:
+    """Refuse an existing folder that holds a file flexdyn did not write (its marker does not list it)."""
+    if not target.is_dir():
+        return
+    foreign = _foreign_files(target)
+    if foreign:
+        some = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+        files = "file" if len(foreign) == 1 else "files"
+        raise InputError(f"{option} {shown}: holds {len(foreign)} {files} flexdyn did not write ({some}); flexdyn "
+                         f"replaces only a folder it wrote, or an empty one: choose another {option}, or move "
+                         "those files away")
+
+
+def _files(folder: Path) -> list[str]:
+    """Every entry of ``folder`` but its folders, as sorted relative POSIX paths; an unreadable folder counts."""
+    found: list[str] = []
+
+    def unreadable(error: OSError) -> None:
+        found.append(Path(error.filename).relative_to(folder).as_posix() + "/")
+
+    for root, folders, names in os.walk(folder, onerror=unreadable):
+        links = [name for name in folders if os.path.islink(os.path.join(root, name))]
+        found.extend(Path(root, name).relative_to(folder).as_posix() for name in [*names, *links])
+    return sorted(found)
+
+
+def _foreign_files(folder: Path) -> list[str]:
+    try:
+        listed = set(json.loads((folder / MARKER).read_text(encoding="utf-8"))["files"])
+    except (OSError, ValueError, KeyError, TypeError):
+        listed = set()
+    return [name for name in _files(folder)
+            if name != MARKER and name not in listed and Path(name).name not in _OS_METADATA]
+
+
+def _make_parent(target: Path, shown: str, option: str) -> None:
+    for folder in target.parents:
+        if folder.exists():
+            if not folder.is_dir():
+                raise InputError(f"{option} {shown}: {folder} is a file, so no folder can be made under it")
+            break
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise InputError(f"{option} {shown}: cannot create the folder {target.parent} ({error.strerror})") from None
+
+
+def _claim(target: Path, shown: str, option: str) -> None:
+    """Take ``.NAME.flexdyn-lock`` beside ``target`` for this process, or refuse: another run is writing there."""
+    if target in _CLAIMS:
+        return
+    lock = target.parent / f".{target.name}.flexdyn-lock"
+    deadline = time.monotonic() + _LOCK_PATIENCE
+    while True:
+        try:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o644)
+        except OSError as error:
+            raise InputError(f"{option} {shown}: cannot write in {target.parent} ({error.strerror}); the folder "
+                             "that holds the results folder must be writable") from None
+        state = _try_lock(fd, lock)
+        if state in ("locked", "unlockable"):
+            break
+        holder = os.read(fd, 4096).decode("utf-8", "replace") if state == "busy" else ""
+        os.close(fd)
+        if state == "busy" and time.monotonic() > deadline:
+            raise InputError(f"{option} {shown}: another flexdyn run is writing this folder ({_describe(holder)}); "
+                             f"wait for it to end, or choose another {option}")
+        time.sleep(0.05 if state == "busy" else 0.0)
+    os.ftruncate(fd, 0)
+    os.write(fd, json.dumps(_owner(target.name)).encode())
+    _CLAIMS[target] = (lock, fd, state == "locked")
+
+
+def _try_lock(fd: int, lock: Path) -> str:
+    """``locked``, ``busy`` (held by another), ``moved`` (its last holder removed it: open it again) or
+    ``unlockable`` (no locks on this system or file system: go on without)."""
+    if fcntl is None:  # pragma: no cover
+        return "unlockable"
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return "busy"
+    except OSError:
+        return "unlockable"
+    try:
+        return "locked" if os.path.samestat(os.fstat(fd), os.stat(lock)) else "moved"
+    except FileNotFoundError:
+        return "moved"
+
+
+def _describe(holder: str) -> str:
+    try:
+        owner = json.loads(holder)
+        return f"pid {owner['pid']} on {owner['machine'].split()[0]}"
+    except (ValueError, KeyError, TypeError, AttributeError, IndexError):
+        return "its lock is held"
+
+
+def _release(target: Path) -> None:
+    """Let the claim on ``target`` go: remove its lock file (if still ours), then close it (which unlocks)."""
+    claim = _CLAIMS.pop(target, None)
+    if claim is None:
+        return
+    lock, fd, _ = claim
+    with contextlib.suppress(OSError):
+        if os.path.samestat(os.fstat(fd), os.stat(lock)):
+            os.unlink(lock)
+    os.close(fd)
+
+
+@atexit.register
+def _release_all() -> None:
+    for target in list(_CLAIMS):
+        _release(target)
+
+
+def _machine() -> str:
+    """This host and pid namespace: where a pid means this process and no other."""
+    try:
+        namespace = os.readlink("/proc/self/ns/pid")
+    except OSError:
+        namespace = ""
+    return f"{socket.gethostname()} {namespace}".strip()
+
+
+def _process_stat(pid: int) -> list[str] | None:
+    """Fields 3 on of /proc/PID/stat (state first, start time at index 19), or None where there is no /proc."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rpartition(")")[2].split()
+    except OSError:
+        return None
+
+
+def _owner(target_name: str) -> dict:
+    stat = _process_stat(os.getpid())
+    return {"pid": os.getpid(), "started": stat[19] if stat else None, "machine": _machine(),
+            "target": target_name}
+
+
+def _ended(owner: dict) -> bool:
+    """True only when the run ``owner`` describes is over for sure: on this machine, its process gone or reused."""
+    pid = owner.get("pid")
+    if owner.get("machine") != _machine() or not isinstance(pid, int) or pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        pass
+    stat = _process_stat(pid)
+    return stat is not None and (stat[0] == "Z" or (owner.get("started") is not None and stat[19] != owner["started"]))
+
+
+def _read_owner(work: Path) -> dict | None:
+    try:
+        owner = json.loads((work / _OWNER).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return owner if isinstance(owner, dict) else None
+
+
+def _remove_stale(target: Path) -> None:
+    """Remove the work folders of runs that are over from ``target``'s parent; put back a DIR a kill left out."""
+    locked = _CLAIMS.get(target, (None, None, False))[2]
+    try:
+        entries = [e for e in os.scandir(target.parent) if e.is_dir(follow_symlinks=False)]
+    except OSError:
+        return
+    for entry in entries:
+        match = _WORK_NAME.fullmatch(entry.name)
+        if match is None:
+            continue
+        work, owner = Path(entry.path), _read_owner(Path(entry.path))
+        if owner is None:  # killed between making it and naming its owner: still empty
+            if match["target"] == target.name and locked:
+                with contextlib.suppress(OSError):
+                    os.rmdir(work)
+            continue
+        if owner.get("target") != match["target"]:
+            continue
+        if match["target"] == target.name and (locked or _ended(owner)):
+            _put_back(work, target)
+            shutil.rmtree(work, ignore_errors=True)
+        elif _ended(owner) and not (work / "old").exists():
+            shutil.rmtree(work, ignore_errors=True)  # another folder's; one with a DIR left out waits for its run
+
+
+def _put_back(work: Path, target: Path) -> None:
+    """Move a previous DIR left in ``work`` by an interrupted swap back to ``target`` when nothing took its place."""
+    if (work / "old").is_dir() and not os.path.lexists(target):
+        with contextlib.suppress(OSError):
+            os.rename(work / "old", target)
+
+
+def _new_work_folder(target: Path, shown: str) -> Path:
+    work = None
+    try:
+        work = Path(tempfile.mkdtemp(prefix=f".{target.name}.flexdyn-", dir=target.parent))
+        (work / _OWNER).write_text(json.dumps(_owner(target.name)), encoding="utf-8")
+        (work / "new").mkdir()
+    except OSError as error:
+        if work is not None:
+            shutil.rmtree(work, ignore_errors=True)
+        raise InputError(f"--out {shown}: cannot write in {target.parent} ({error.strerror})") from None
+    return work
+
+
+def _publish(work: Path, target: Path, shown: str) -> None:
+    """Write the marker, then swap ``work/new`` in as ``target`` with two renames (the old one to ``work/old``)."""
+    from . import __version__
+
+    new, old = work / "new", work / "old"
+    files = [name for name in _files(new) if name != MARKER]
+    (new / MARKER).write_text(json.dumps({"written_by": f"flexdyn {__version__}", "files": files}, indent=1),
+                              encoding="utf-8")
+    _refuse_foreign(target, shown, "--out")  # again: files may have been added during the computation
+    with _signals_deferred():
+        try:
+            if os.path.lexists(target):
+                os.rename(target, old)
+            os.rename(new, target)
+        except OSError as error:
+            _put_back(work, target)
+            raise InputError(f"--out {shown}: cannot be replaced ({error.strerror})") from None
+
+
+@contextlib.contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT, SIGTERM and SIGHUP until the block is done, then deliver the first (main thread only)."""
+    caught: list[int] = []
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for name in ("SIGINT", "SIGTERM", "SIGHUP"):
+            number = getattr(signal, name, None)
+            if number is not None and signal.getsignal(number) not in (signal.SIG_IGN, None):
+                previous[number] = signal.signal(number, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        if caught:
+            signal.raise_signal(caught[0])
 
 
 def jsonable(value: Any) -> Any:
