@@ -23,10 +23,13 @@ A 60 x 10 mm steel lever 10 mm thick:
 
 from __future__ import annotations
 
-import itertools
+import functools
+import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 
 __all__ = [
     "SectionProperties",
@@ -159,20 +162,97 @@ def mass_properties(outline, holes, thickness: float, density: float) -> tuple[f
 
 
 # ---------------------------------------------------------------------------------------------- predicates
+#
+# The predicates ask GEOS (through shapely) for the geometry: distances to a region's boundary rings, point in
+# polygon, pairs of edges within a distance (an R-tree of the edges), the common part of two regions. Building
+# these structures costs O(n log n) for n vertices and each question then O(log n) or O(n log n), where the
+# pairwise tests they replace cost O(n^2). Validation asks many questions about the same body (every vertex of
+# a hole is located in the outline, ...), so the structures of the last few large regions are kept, keyed by
+# the arrays themselves and rebuilt if their vertices change (see _shapes).
+
+#: Regions with fewer vertices are rebuilt at every call (cheap); larger ones are kept, at most _KEPT of them.
+_KEEP_FROM = 64
+_KEPT = 32
+_kept: dict[tuple[int, ...], tuple[tuple[np.ndarray, ...], _Shapes]] = {}
+_kept_lock = threading.Lock()
 
 
 def _segments(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return poly, np.roll(poly, -1, axis=0)
 
 
-def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distances from the point ``p`` to the segments a[i]-b[i]."""
-    ab = b - a
-    length2 = np.einsum("ij,ij->i", ab, ab)
-    s = np.einsum("ij,ij->i", p - a, ab) / np.where(length2 > 0, length2, 1.0)
-    s = np.clip(s, 0.0, 1.0)
-    closest = a + s[:, None] * ab
-    return np.hypot(*(p - closest).T)
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+class _Shapes:
+    """Shapely geometries of a region (outline first, then holes), each built when first asked for."""
+
+    def __init__(self, rings: tuple[np.ndarray, ...]):
+        self.rings = rings
+
+    @functools.cached_property
+    def boundary(self) -> shapely.MultiLineString:
+        """Every ring as one prepared MultiLineString (distances to the boundary)."""
+        geom = shapely.MultiLineString([np.concatenate([r, r[:1]]) for r in self.rings])
+        shapely.prepare(geom)
+        return geom
+
+    @functools.cached_property
+    def areas(self) -> list[shapely.Polygon]:
+        """Outline and holes as prepared polygons (point in polygon: even-odd, simple or not)."""
+        polys = [shapely.Polygon(r) for r in self.rings]
+        shapely.prepare(polys)
+        return polys
+
+    def inside(self, points: np.ndarray) -> np.ndarray:
+        """Which of the points (k, 2) are inside the outline and outside every hole (on a ring: either)."""
+        outer, *holes = self.areas
+        x, y = points[:, 0], points[:, 1]
+        inside = shapely.contains_xy(outer, x, y)
+        for hole in holes:
+            inside &= ~shapely.contains_xy(hole, x, y)
+        return inside
+
+    @functools.cached_property
+    def region(self) -> shapely.Geometry:
+        """The region as one valid, prepared areal geometry: the outline minus the holes."""
+        region = shapely.Polygon(self.rings[0], self.rings[1:])
+        if not shapely.is_valid(region):  # holes touching or outside the outline, or rings not simple
+            outer, *holes = (shapely.make_valid(shapely.Polygon(r)) for r in self.rings)
+            region = shapely.difference(outer, shapely.union_all(holes))
+        shapely.prepare(region)
+        return region
+
+    @functools.cached_property
+    def edges(self) -> tuple[np.ndarray, np.ndarray, shapely.STRtree]:
+        """Start points, end points and an R-tree of the edges of every ring (tree index = edge index)."""
+        start = np.concatenate(self.rings)
+        end = np.concatenate([np.roll(r, -1, axis=0) for r in self.rings])
+        return start, end, shapely.STRtree(shapely.linestrings(np.stack([start, end], axis=1)))
+
+
+def _shapes(outline, holes=()) -> _Shapes:
+    """The geometries of the region ``(outline, holes)``, reused while the same arrays hold the same vertices.
+
+    A kept entry holds the arrays it was built for (so their ids stay theirs) and a copy of their vertices,
+    compared at every use: an array changed in place gets new geometries.
+    """
+    given = (outline, *holes)
+    rings = tuple(_as_polygon(r) for r in given)
+    if sum(len(r) for r in rings) < _KEEP_FROM or not all(isinstance(r, np.ndarray) for r in given):
+        return _Shapes(rings)
+    key = tuple(map(id, given))
+    with _kept_lock:
+        kept = _kept.pop(key, None)
+    if kept is None or not all(a is b for a, b in zip(kept[0], given, strict=True)) or not all(
+            np.array_equal(c, r) for c, r in zip(kept[1].rings, rings, strict=True)):
+        kept = (given, _Shapes(tuple(r.copy() for r in rings)))
+    with _kept_lock:
+        _kept[key] = kept  # most recently used last
+        while len(_kept) > _KEPT:
+            _kept.pop(next(iter(_kept)))
+    return kept[1]
 
 
 def region_edges(outline, holes=()) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -184,25 +264,13 @@ def region_edges(outline, holes=()) -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def distance_to_boundary(point, outline, holes=()) -> float:
-    """Distance from ``point`` to the nearest boundary edge of the region (outline or hole)."""
-    p = np.asarray(point, dtype=float)
-    return float(min(_point_segment_distance(p, a, b).min() for a, b in region_edges(outline, holes)))
+    """Distance from ``point`` to the nearest boundary edge of the region (outline or hole).
 
-
-def _inside_polygon(p: np.ndarray, poly: np.ndarray) -> bool:
-    """Even-odd ray test (no tolerance); points on the boundary may go either way."""
-    x, y = p
-    xi, yi = poly[:, 0], poly[:, 1]
-    xj, yj = np.roll(xi, -1), np.roll(yi, -1)
-    straddles = (yi > y) != (yj > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x_cross = xi + (y - yi) * (xj - xi) / (yj - yi)
-    return bool(np.count_nonzero(straddles & (x < x_cross)) % 2)
-
-
-def _inside_region(p: np.ndarray, outline, holes) -> bool:
-    outer = _as_polygon(outline)
-    return _inside_polygon(p, outer) and not any(_inside_polygon(p, _as_polygon(h)) for h in holes)
+    >>> distance_to_boundary([0.5, 0.25], [[0, 0], [1, 0], [1, 1], [0, 1]])
+    0.25
+    """
+    p = shapely.points(np.asarray(point, dtype=float))
+    return float(shapely.distance(_shapes(outline, holes).boundary, p))
 
 
 def locate(point, outline, holes=(), tol: float = 0.0) -> str:
@@ -213,29 +281,10 @@ def locate(point, outline, holes=(), tol: float = 0.0) -> str:
     ('inside', 'boundary', 'outside')
     """
     p = np.asarray(point, dtype=float)
-    if distance_to_boundary(p, outline, holes) <= tol:
+    shapes = _shapes(outline, holes)
+    if shapely.dwithin(shapes.boundary, shapely.points(p), tol):
         return "boundary"
-    return "inside" if _inside_region(p, outline, holes) else "outside"
-
-
-def _distances_to_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distances (k,) from points (k, 2) to the nearest of the segments a[i]-b[i]."""
-    ab = b - a
-    length2 = np.einsum("ij,ij->i", ab, ab)
-    rel = points[:, None, :] - a[None, :, :]
-    s = np.clip(np.einsum("kij,ij->ki", rel, ab) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
-    gap = rel - s[:, :, None] * ab[None, :, :]
-    return np.sqrt(np.einsum("kij,kij->ki", gap, gap)).min(axis=1)
-
-
-def _inside_many(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    x, y = points[:, 0:1], points[:, 1:2]
-    xi, yi = poly[:, 0], poly[:, 1]
-    xj, yj = np.roll(xi, -1), np.roll(yi, -1)
-    straddles = (yi > y) != (yj > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x_cross = xi + (y - yi) * (xj - xi) / (yj - yi)
-    return (np.count_nonzero(straddles & (x < x_cross), axis=1) % 2).astype(bool)
+    return "inside" if shapes.inside(p[None, :])[0] else "outside"
 
 
 def segment_in_region(a, b, outline, holes=(), tol: float = 0.0, samples: int = 65) -> bool:
@@ -250,115 +299,88 @@ def segment_in_region(a, b, outline, holes=(), tol: float = 0.0, samples: int = 
     """
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     points = a + np.linspace(0.0, 1.0, samples)[:, None] * (b - a)
-    outer = _as_polygon(outline)
-    polys = [outer, *(_as_polygon(h) for h in holes)]
-    starts = np.concatenate(polys)
-    ends = np.concatenate([np.roll(p, -1, axis=0) for p in polys])
-    on_boundary = _distances_to_edges(points, starts, ends) <= tol
-    inside = _inside_many(points, outer)
-    for hole in polys[1:]:
-        inside &= ~_inside_many(points, hole)
-    return bool(np.all(on_boundary | inside))
-
-
-def _unit_normal(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    d = b - a
-    return np.array([-d[1], d[0]]) / np.hypot(*d)
-
-
-def _crossing_params(a, b, p, q, tol: float) -> list[float]:
-    """Parameters s in [0, 1] along a-b where it meets the segment p-q (ends of a collinear overlap too)."""
-    d, e = b - a, q - p
-    length = np.hypot(*d)
-    if length == 0:
-        return []
-    denom = d[0] * e[1] - d[1] * e[0]
-    w = p - a
-    if abs(denom) <= 1e-14 * length * max(np.hypot(*e), 1e-300):
-        # Parallel: meet only if collinear (p within tol of the line a-b).
-        if abs(d[0] * w[1] - d[1] * w[0]) / length > tol:
-            return []
-        s_p = float(np.dot(p - a, d) / length**2)
-        s_q = float(np.dot(q - a, d) / length**2)
-        lo, hi = max(0.0, min(s_p, s_q)), min(1.0, max(s_p, s_q))
-        return [lo, hi] if hi >= lo else []
-    s = (w[0] * e[1] - w[1] * e[0]) / denom
-    u = (w[0] * d[1] - w[1] * d[0]) / denom
-    e_len = np.hypot(*e)
-    if -tol / length <= s <= 1 + tol / length and -tol / e_len <= u <= 1 + tol / e_len:
-        return [float(min(max(s, 0.0), 1.0))]
-    return []
+    shapes = _shapes(outline, holes)
+    on_boundary = shapely.dwithin(shapes.boundary, shapely.points(points), tol)
+    return bool(np.all(on_boundary | shapes.inside(points)))
 
 
 def boundaries_meet(poly_a, poly_b, tol: float) -> bool:
-    """True if an edge of one polygon crosses or touches (within ``tol``) an edge of the other.
+    """True if an edge of one polygon crosses or comes within ``tol`` of an edge of the other.
 
     >>> boundaries_meet([[0, 0], [2, 0], [2, 2], [0, 2]], [[1, 1], [3, 1], [3, 3], [1, 3]], 1e-9)
     True
     >>> boundaries_meet([[0, 0], [4, 0], [4, 4], [0, 4]], [[1, 1], [2, 1], [2, 2], [1, 2]], 1e-9)
     False
     """
-    a, b = _as_polygon(poly_a), _as_polygon(poly_b)
-    if not _boxes_meet(a, b, tol):
+    if not _boxes_meet(poly_a, poly_b, tol):
         return False
-    for p, q in zip(*_segments(a), strict=True):
-        for r, s in zip(*_segments(b), strict=True):
-            if _crossing_params(p, q, r, s, tol):
-                return True
-    return False
+    return bool(shapely.dwithin(_shapes(poly_a).boundary, _shapes(poly_b).boundary, tol))
 
 
-def polygon_problem(points, tol: float) -> str | None:
+def _folds(edge: np.ndarray, lengths: np.ndarray, tol: float) -> np.ndarray:
+    """Indices i where edge i + 1 runs back along edge i (antiparallel within 1e-3 tol of sideways offset)."""
+    nxt, nxt_length = np.roll(edge, -1, axis=0), np.roll(lengths, -1)
+    antiparallel = np.abs(_cross(edge, nxt)) <= tol * (lengths + nxt_length) * 1e-3
+    return np.flatnonzero(antiparallel & (np.einsum("ij,ij->i", edge, nxt) < 0))
+
+
+def _first_close_pair(start: np.ndarray, end: np.ndarray, tol: float):
+    """The first (i, j), i < j in lexicographic order, of edges of a closed polygon that are not neighbours and
+    come within ``tol`` of each other, with a point where they do; None if there is none."""
+    n = len(start)
+    lines = shapely.linestrings(np.stack([start, end], axis=1))
+    i, j = shapely.STRtree(lines).query(lines, predicate="dwithin", distance=tol)
+    keep = (j - i >= 2) & ~((i == 0) & (j == n - 1))
+    if not keep.any():
+        return None
+    i, j = i[keep], j[keep]
+    first = np.lexsort((j, i))[0]
+    i, j = int(i[first]), int(j[first])
+    point = shapely.get_coordinates(shapely.shortest_line(lines[i], lines[j])).mean(axis=0)
+    return i, j, point
+
+
+def polygon_problem(points, tol: float, point_format: Callable[[np.ndarray], str] | None = None) -> str | None:
     """Why ``points`` is not a simple polygon with non-zero area, or None if it is one.
+
+    Two edges that are not neighbours must stay more than ``tol`` apart; neighbours must not fold back on
+    each other; an edge must be longer than ``tol``. The first problem along the polygon is reported, with
+    the edge or vertex numbers (from 1) and, if ``point_format`` is given, the place (``point_format`` turns
+    a point in the coordinates of ``points`` into text, with its unit).
 
     >>> polygon_problem([[0, 0], [1, 0], [1, 1], [0, 1]], 1e-9) is None
     True
     >>> polygon_problem([[0, 0], [1, 1], [1, 0], [0, 1]], 1e-9)
     'edges 1 and 3 cross or touch (the outline must be a simple polygon)'
+    >>> polygon_problem([[0, 0], [1, 1], [1, 0], [0, 1]], 1e-9, lambda p: f"({p[0]:g}, {p[1]:g}) mm")
+    'edges 1 and 3 cross or touch at (0.5, 0.5) mm (the outline must be a simple polygon)'
     """
     poly = np.asarray(points, dtype=float)
     n = len(poly)
+    where = (lambda p, pattern: pattern.format(point_format(p))) if point_format else (lambda p, pattern: "")
     if n < 3:
         return f"has {n} vertices, needs at least 3"
     start, end = _segments(poly)
-    lengths = np.hypot(*(end - start).T)
+    edge = end - start
+    lengths = np.hypot(*edge.T)
     for i in np.flatnonzero(lengths <= tol):
-        return f"vertices {i + 1} and {(i + 1) % n + 1} coincide"
-    direction = (poly[1] - poly[0]) / lengths[0]
+        return f"vertices {i + 1} and {(i + 1) % n + 1} coincide{where(end[i], ' at {}')}"
+    direction = edge[0] / lengths[0]
     offsets = (poly - poly[0]) @ np.array([-direction[1], direction[0]])
     if np.all(np.abs(offsets) <= tol):
         return "has zero area (its vertices are collinear)"
-    for i in range(n):
-        # Consecutive edges folding back on each other make a zero-width spike.
-        d0, d1 = end[i] - start[i], end[(i + 1) % n] - start[(i + 1) % n]
-        if abs(d0[0] * d1[1] - d0[1] * d1[0]) <= tol * (lengths[i] + lengths[(i + 1) % n]) * 1e-3 \
-                and np.dot(d0, d1) < 0:
-            return f"folds back on itself at vertex {(i + 1) % n + 1}"
-        for j in range(i + 2, n):
-            if i == 0 and j == n - 1:
-                continue  # adjacent through the closing vertex
-            if _crossing_params(start[i], end[i], start[j], end[j], tol):
-                return f"edges {i + 1} and {j + 1} cross or touch (the outline must be a simple polygon)"
+    folds = _folds(edge, lengths, tol)
+    fold = int(folds[0]) if len(folds) else n
+    pair = _first_close_pair(start, end, tol)
+    if pair is not None and pair[0] < fold:  # the edges' pairs (i, j) come after a fold at i, as in a scan
+        i, j, point = pair
+        return (f"edges {i + 1} and {j + 1} cross or touch{where(point, ' at {}')} (the outline must be a "
+                "simple polygon)")
+    if fold < n:
+        return f"folds back on itself at vertex {(fold + 1) % n + 1}{where(end[fold], ' ({})')}"
     if abs(signed_area(poly)) <= tol * float(np.ptp(poly, axis=0).max()):
         return "has zero area"
     return None
-
-
-def _probes(outline, holes, splitters: list[np.ndarray], eps: float):
-    """Points eps inside the region next to every piece of its boundary (pieces cut at the splitters)."""
-    for start, end in region_edges(outline, holes):
-        for a, b in zip(start, end, strict=True):
-            length = np.hypot(*(b - a))
-            cuts = {0.0, 1.0}
-            for points in splitters:
-                ps, qs = _segments(points)
-                for p, q in zip(ps, qs, strict=True):
-                    cuts.update(_crossing_params(a, b, p, q, 0.0))
-            params = sorted(cuts)
-            normal = _unit_normal(a, b)
-            for s0, s1 in itertools.pairwise(params):
-                if (s1 - s0) * length > 2 * eps:
-                    yield a + 0.5 * (s0 + s1) * (b - a) + eps * normal
 
 
 def _boxes_meet(poly_a, poly_b, margin: float) -> bool:
@@ -372,7 +394,9 @@ def _boxes_meet(poly_a, poly_b, margin: float) -> bool:
 def regions_overlap(region_a, region_b, tol: float) -> bool:
     """True if the interiors of two regions ``(outline, holes)`` overlap by more than ``tol``.
 
-    Regions that only share boundary (abutting along an edge or at a vertex) do not overlap.
+    They overlap by more than ``tol`` if their common part contains a disc of diameter ``tol`` (it is not
+    empty once eroded by ``tol / 2``). Regions that only share boundary (abutting along an edge or at a
+    vertex) do not overlap.
 
     >>> unit = ([[0, 0], [1, 0], [1, 1], [0, 1]], ())
     >>> right = ([[1, 0], [2, 0], [2, 1], [1, 1]], ())
@@ -382,47 +406,46 @@ def regions_overlap(region_a, region_b, tol: float) -> bool:
     >>> regions_overlap(unit, unit, 1e-9)
     True
     """
-    def polygons(region):
-        outline, holes = region
-        return [_as_polygon(outline), *(_as_polygon(h) for h in holes)]
-
     if not _boxes_meet(region_a[0], region_b[0], -tol):
         return False
-
-    for (outline, holes), other in ((region_a, region_b), (region_b, region_a)):
-        o_outline, o_holes = other
-        for probe in _probes(outline, holes, polygons(other), tol):
-            if (_inside_region(probe, o_outline, o_holes)
-                    and distance_to_boundary(probe, o_outline, o_holes) >= 0.5 * tol
-                    and _inside_region(probe, outline, holes)):
-                return True
-    return False
+    a, b = _shapes(*region_a).region, _shapes(*region_b).region
+    if not shapely.intersects(a, b):
+        return False
+    common = shapely.intersection(a, b)
+    if common.area == 0:
+        return False
+    return not shapely.buffer(common, -tol / 2).is_empty
 
 
 def shared_boundary_length(region_a, region_b, tol: float) -> float:
     """Length of boundary that two regions ``(outline, holes)`` have in common (collinear edges within tol).
 
+    An edge of one region and an edge of the other count if they are parallel (the sine of their angle at most
+    1e-9) and the second lies within ``tol`` of the first's line; they share the overlap of their projections
+    on the first.
+
     >>> shared_boundary_length(([[0, 0], [1, 0], [1, 1], [0, 1]], ()),
     ...                        ([[1, 0.5], [2, 0.5], [2, 3], [1, 3]], ()), 1e-9)
     0.5
     """
-    total = 0.0
     if not _boxes_meet(region_a[0], region_b[0], tol):
-        return total
-    edges_b = region_edges(*region_b)
-    for start_a, end_a in region_edges(*region_a):
-        for a, b in zip(start_a, end_a, strict=True):
-            d = b - a
-            length = np.hypot(*d)
-            for start_b, end_b in edges_b:
-                for p, q in zip(start_b, end_b, strict=True):
-                    e = q - p
-                    if abs(d[0] * e[1] - d[1] * e[0]) > 1e-9 * length * np.hypot(*e):
-                        continue
-                    params = _crossing_params(a, b, p, q, tol)
-                    if len(params) == 2:
-                        total += (params[1] - params[0]) * length
-    return float(total)
+        return 0.0
+    a0, a1, tree_a = _shapes(*region_a).edges
+    b0, b1, tree_b = _shapes(*region_b).edges
+    # Counted pairs are within tol + 1e-9 |edge| of each other: the query finds all of them (and more).
+    reach = 2 * tol + 1e-9 * float(max(np.ptp(a0, axis=0).max(), np.ptp(b0, axis=0).max()))
+    i, j = tree_b.query(tree_a.geometries, predicate="dwithin", distance=reach)
+    d, e, w = a1[i] - a0[i], b1[j] - b0[j], b0[j] - a0[i]
+    length_a, length_b = np.hypot(*d.T), np.hypot(*e.T)
+    safe = np.where(length_a > 0, length_a, 1.0)
+    parallel = np.abs(_cross(d, e)) <= 1e-9 * length_a * length_b
+    collinear = np.abs(_cross(d, w)) / safe <= tol
+    s_p = np.einsum("ij,ij->i", w, d) / safe**2
+    s_q = np.einsum("ij,ij->i", b1[j] - a0[i], d) / safe**2
+    lo = np.maximum(0.0, np.minimum(s_p, s_q))
+    hi = np.minimum(1.0, np.maximum(s_p, s_q))
+    counted = parallel & collinear & (length_a > 0) & (hi > lo)
+    return float(np.sum((hi - lo)[counted] * length_a[counted]))
 
 
 # ----------------------------------------------------------------------------------------------- hinge frames
