@@ -500,9 +500,18 @@ def kitchen_sink():
     data["point_mass"] = [{"name": "screw", "body": "lever", "at": [30, 0], "mass": "2 g", "inertia": 1e-8}]
     data["actuator"] = [{"name": "pz", "port": "tip", "stiffness": "1 N/um", "damping": "2 N s/m"}]
     data["damping"] = {"rayleigh": {"alpha": 1.5, "beta": "1e-6 s"}}
-    data["hinge_model"] = "compliance"
     data["material"] = {"name": "AISI 1045", "E": "200 GPa"}
     return data
+
+
+def test_compliance_model_needs_every_hinge_profile():
+    """What analyze cannot build, check refuses: the compliance model takes each hinge's matrix from its notch
+    (the kitchen sink's stiffness-only hinge has none), whether the file or the caller asks for it."""
+    data = {**kitchen_sink(), "hinge_model": "compliance"}
+    with pytest.raises(InputError, match=r"hinge 'spring': hinge_model = \"compliance\" \(top of the file\) needs"):
+        from_dict(data, source="m.toml")
+    with pytest.raises(InputError, match="m.toml: hinge 'spring': --hinge-model compliance needs"):
+        from_dict(kitchen_sink(), source="m.toml", hinge_model="compliance")
 
 
 def test_round_trip_of_every_entry_kind():
@@ -511,7 +520,9 @@ def test_round_trip_of_every_entry_kind():
     assert mech.hinge("H1").profile.height == pytest.approx(0.01)
     again = loads(dumps(mech))
     assert to_dict(again) == to_dict(mech)
-    assert again.material.E == 200e9 and again.hinge_model == "compliance"
+    assert again.material.E == 200e9
+    compliance = from_dict({**base(), "hinge_model": "compliance"})
+    assert loads(dumps(compliance)).hinge_model == "compliance"
     assert again.body("weight").outline is None and again.body("weight").mass == 0.01
     assert again.hinge("spring").stiffness == 3.0 and again.hinge("spring").profile is None
     np.testing.assert_array_equal(again.body("lever").holes[0], mech.body("lever").holes[0])

@@ -7,12 +7,15 @@ Each module in this package adds one command to the app through its ``register(a
 from __future__ import annotations
 
 import importlib
+import os
 import pkgutil
 import sys
+import warnings
 
 import typer
 
 from ..errors import InputError
+from . import _common
 
 __all__ = ["app", "main"]
 
@@ -46,17 +49,37 @@ for _module in sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.na
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status (0 success, 2 bad input or bad options)."""
+    """Run the command line; returns the exit status.
+
+    0 success; 2 bad input or bad options (one message naming the file, the entry, the value and the rule);
+    130 interrupted; 1 an internal error, which is a bug in flexdyn: one line saying so (``FLEXDYN_DEBUG=1`` shows the
+    traceback). NumPy's floating-point RuntimeWarnings are not printed: flexdyn checks its results and reports in its
+    own words.
+    """
+    _common.loaded.clear()
     try:
-        # Standalone mode: typer reports bad options itself (usage message, status 2) and ends in SystemExit.
-        app(args=argv, prog_name="flexdyn")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            # Standalone mode: typer reports bad options itself (usage message, status 2) and ends in SystemExit.
+            app(args=argv, prog_name="flexdyn")
     except InputError as error:
-        print(f"flexdyn: error: {error}", file=sys.stderr)
+        print(f"flexdyn: error: {_common.name_the_file(str(error))}", file=sys.stderr)
         return 2
     except SystemExit as done:
         if done.code is None or isinstance(done.code, int):
             return done.code or 0
         print(done.code, file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("flexdyn: interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:
+        if os.environ.get("FLEXDYN_DEBUG"):
+            raise
+        where = f" on {_common.loaded[-1]}" if _common.loaded else ""
+        print(f"flexdyn: internal error{where}: {type(error).__name__}: {error}. This is a bug in flexdyn, not in "
+              "your input: please report it with the command and the file (FLEXDYN_DEBUG=1 shows the traceback).",
+              file=sys.stderr)
         return 1
     return 0
 

@@ -11,7 +11,8 @@ from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
-from ._common import console, print_json
+from ..outputs import check_target
+from ._common import console, load_mechanism, print_json
 
 __all__ = ["analysis", "register"]
 
@@ -157,16 +158,14 @@ def register(app: typer.Typer) -> None:
                                             help="Allowable stress = yield / this (for the stroke)."),
     ) -> None:
         """PRB analysis: degrees of freedom, natural frequencies, K_eq and J_eq with breakdown, statics."""
-        from ..mechanism import load
 
         if hinge_model is not None and hinge_model not in ("prb", "compliance"):
             raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
         if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
             raise InputError(f"--safety-factor {safety_factor:g}: must be a finite number >= 1 (allowable stress = "
                              "yield strength / safety factor)")
-        if out is not None and out.exists() and not out.is_dir():
-            raise InputError(f"--out {out}: exists and is not a folder")  # before the work, not after
-        mech = load(file, hinge_model=hinge_model)
+        check_target(out)  # before the work, not after
+        mech = load_mechanism(file, hinge_model=hinge_model)
         data, model, modes = analysis(mech, hinge_model, safety_factor)
         if out is not None:
 

@@ -6,7 +6,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from ._common import console, print_json
+from ._common import console, load_mechanism, print_json
 
 __all__ = ["register"]
 
@@ -39,9 +39,8 @@ def register(app: typer.Typer) -> None:
         json: bool = typer.Option(False, "--json", help="Print the summary as JSON (SI units)."),
     ) -> None:
         """Validate a mechanism description and summarise it: bodies, hinges, ports, degrees of freedom."""
-        from ..mechanism import load
 
-        mech = load(file)
+        mech = load_mechanism(file)
         summary = _summary(mech)
         if json:
             print_json(summary)

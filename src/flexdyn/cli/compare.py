@@ -10,7 +10,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
-from ._common import console, print_json
+from ._common import console, load_mechanism, print_json
 from .fem import check_elements_across_neck, check_out_folder, progress_console
 
 __all__ = ["integrators_from_options", "register", "run_comparison", "stage_printer"]
@@ -45,7 +45,6 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
                    modes: int = 4, progress=None):
     """Load ``file`` and run :func:`flexdyn.compare.study.compare_mechanism` with command-line options."""
     from ..compare.study import compare_mechanism
-    from ..mechanism import load
 
     for value, name in ((step, "--step"), (coarse_step, "--coarse-step"), (duration, "--duration")):
         if value is not None and not (value > 0 and math.isfinite(value)):
@@ -59,7 +58,7 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
         raise InputError(f"--modes {modes}: must be >= 1")
     # checked here: a bad value reaching the FE mesh would only mark FE "not run" and exit 0
     check_elements_across_neck(elements_across_neck)
-    mech = load(file)
+    mech = load_mechanism(file)
     for path in measured or ():
         if not Path(path).is_file():
             raise InputError(f"--measured {path}: no such file")

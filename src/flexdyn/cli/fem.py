@@ -9,7 +9,8 @@ from pathlib import Path
 import typer
 
 from ..errors import InputError
-from ._common import console, print_json
+from ..outputs import check_target
+from ._common import console, load_mechanism, print_json
 
 __all__ = ["EFFECTIVE_MASS_DEFINITION", "MAX_ELEMENTS_ACROSS_NECK", "check_elements_across_neck", "check_out_folder",
            "progress_console", "register", "resolve_mechanism"]
@@ -44,9 +45,8 @@ def check_elements_across_neck(value: float | None) -> None:
 
 
 def check_out_folder(out: Path | None) -> None:
-    """Refuse an ``--out`` that is an existing file before any computation, not after minutes of it."""
-    if out is not None and Path(out).exists() and not Path(out).is_dir():
-        raise InputError(f"--out {out}: exists and is not a folder")
+    """Refuse a bad ``--out`` before any computation and claim it (:func:`flexdyn.outputs.check_target`)."""
+    check_target(out, "--out")
 
 
 class Idealization(StrEnum):
@@ -57,9 +57,7 @@ class Idealization(StrEnum):
 
 def resolve_mechanism(name_or_path: str):
     """A Mechanism from a file path or a shipped example name (``flexdyn.mechanism.resolve`` + ``load``)."""
-    from ..mechanism import load, resolve
-
-    return load(resolve(name_or_path))
+    return load_mechanism(name_or_path)
 
 
 def _progress_reporter(progress, tasks: dict):

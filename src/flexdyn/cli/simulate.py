@@ -22,9 +22,9 @@ from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
-from ..outputs import read_text
+from ..outputs import check_target, read_text
 from ..units import to_si
-from ._common import console, print_json
+from ._common import console, load_mechanism, print_json
 
 __all__ = ["parse_excitation", "read_signal", "register"]
 
@@ -146,7 +146,6 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Time response at the ports: exact for the linear model; --nonlinear adds large rotations."""
         from .. import prb
-        from ..mechanism import load
 
         if hinge_model is not None and hinge_model not in ("prb", "compliance"):
             raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
@@ -155,9 +154,8 @@ def register(app: typer.Typer) -> None:
         if samples > MAX_SAMPLES:
             raise InputError(f"--samples {samples}: at most {MAX_SAMPLES} in one run (memory); simulate a shorter "
                              "--duration or fewer samples")
-        if out is not None and out.exists() and not out.is_dir():
-            raise InputError(f"--out {out}: exists and is not a folder")  # before the work, not after
-        mech = load(file, hinge_model=hinge_model)
+        check_target(out)  # before the work, not after
+        mech = load_mechanism(file, hinge_model=hinge_model)
         model = prb.build(mech, hinge_model=hinge_model)
         excitations = [parse_excitation(s, model.port_units) for s in excite]
         if duration is None:

@@ -157,7 +157,10 @@ def loads(text: str, *, source: str = "<string>", hinge_model: str | None = None
     """
     where = where or source
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))  # a byte-order mark is how some editors start UTF-8
+    except RecursionError:
+        raise MechanismError([f"{where}: TOML nesting too deep to read (arrays or tables nested hundreds of levels; "
+                              f"a description nests at most {_MAX_DEPTH} levels)"]) from None
     except tomllib.TOMLDecodeError as error:
         message = str(error)
         found = re.search(r"\(at line (\d+), column (\d+)\)", message)
@@ -174,6 +177,10 @@ def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: s
     """Validate a parsed description (the dict ``tomllib`` gives) and build the :class:`Mechanism`."""
     where = where or source
     data = dict(data)
+    deep = _too_deep(data)
+    if deep is not None:
+        raise MechanismError([f"{where}: {deep}: nested more than {_MAX_DEPTH} levels deep; no entry of a "
+                              "description nests that far"])
     if hinge_model is not None and hinge_model not in HINGE_MODELS:
         allowed = ", ".join(map(repr, HINGE_MODELS))
         raise InputError(f"hinge_model = {hinge_model!r}, must be one of {allowed}")
@@ -187,19 +194,60 @@ def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: s
         raise MechanismError([f"{where}: {m}" for m in problems])
     if hinge_model is not None:
         mech = replace(mech, hinge_model=hinge_model)
+    problems = _compliance_needs_profiles(mech, "--hinge-model compliance" if hinge_model else None)
+    if problems:
+        raise MechanismError([f"{where}: {m}" for m in problems])
     return mech
+
+
+#: The deepest nesting of arrays and tables a description has (a custom contour: h = [[x, h], ...] in a table in an
+#: array of tables) is 4; anything much deeper is not a description and would exhaust the recursion of the checks.
+_MAX_DEPTH = 16
+
+
+def _too_deep(value: Any, path: str = "", depth: int = 0) -> str | None:
+    """The key path of the first value nested deeper than :data:`_MAX_DEPTH`, or None."""
+    if depth > _MAX_DEPTH:
+        return path or "the file"
+    items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+    for key, item in items:
+        found = _too_deep(item, f"{path}.{key}" if path and isinstance(key, str) else f"{path}[{key}]"
+                          if path else str(key), depth + 1)
+        if found is not None:
+            return found
+    return None
+
+
+def _compliance_needs_profiles(mech: Mechanism, flag: str | None) -> list[str]:
+    """The compliance hinge model takes every hinge's compliance matrix from its notch geometry."""
+    if mech.hinge_model != "compliance" or mech.lumped is not None:
+        return []
+    setting = flag or 'hinge_model = "compliance" (top of the file)'
+    return [f"hinge '{h.name}': {setting} needs the notch geometry of every hinge, and this one has only a "
+            f"stiffness; give its profile, or use the PRB hinge model (hinge_model = \"prb\", --hinge-model prb)"
+            for h in mech.hinges if h.profile is None]
+
+
+#: The units a file's coordinates may be written in: from a nanometre to a kilometre.
+_LENGTH_UNIT_RANGE = (1e-9, 1e3)
 
 
 def _length_unit(data: dict, where: str) -> tuple[str, float]:
     unit = data.get("length_unit", "mm")
+    hint = '(use "mm", "m", "um", "in", ...)'
     if not isinstance(unit, str):
         raise MechanismError([f"{where}: length_unit = {schema.show(unit)}, expected a unit name like "
                               '"mm"'])
+    if not unit.strip():
+        raise MechanismError([f"{where}: length_unit is empty, expected a unit of length {hint}"])
     try:
-        scale = float(to_si(f"1 {unit}", "m", name="length_unit"))
+        scale = float(to_si(f"1 ({unit})", "m", name="length_unit"))
     except InputError:
-        raise MechanismError([f"{where}: length_unit = {unit!r} is not a unit of length (use \"mm\", \"m\", "
-                              "\"um\", \"in\", ...)"]) from None
+        raise MechanismError([f"{where}: length_unit = {unit!r} is not a unit of length {hint}"]) from None
+    low, high = _LENGTH_UNIT_RANGE
+    if not low <= scale <= high:
+        raise MechanismError([f"{where}: length_unit = {unit!r} is {scale:g} m; a length unit must be positive and "
+                              f"between {low:g} m (nm) and {high:g} m (km) {hint}"])
     return unit, scale
 
 

@@ -36,7 +36,10 @@ from ..units import to_si
 __all__ = [
     "ARRAY_TABLES",
     "CIRCLE_SEGMENTS",
+    "MAX_SEGMENTS",
+    "MAX_VERTICES",
     "PROFILE_PARAMETERS",
+    "RANGES",
     "TABLES",
     "ActuatorEntry",
     "BodyEntry",
@@ -64,6 +67,29 @@ PROFILE_PARAMETERS: dict[str, tuple[str, ...]] = dict(PROFILE_TYPES)
 
 #: Sides of the polygon standing for a circular hole, unless the hole gives ``segments``.
 CIRCLE_SEGMENTS = 64
+#: The most sides a circular hole may ask for, and the most vertices a polygon (or samples a custom contour) may
+#: have: beyond these no drawing of a flexure gains accuracy and the checks and meshes grow without use.
+MAX_SEGMENTS = 10_000
+MAX_VERTICES = 100_000
+
+#: The magnitudes a quantity of each SI unit may have, as (smallest non-zero, largest), with their wording.
+#: They are wide enough for any flexure from MEMS to machine tools, and narrow enough that no product of them
+#: overflows a float or makes the eigen-solvers meaningless (a density of 1e-300 kg/m^3 gave f1 = 1e146 Hz).
+#: Zero stays allowed wherever the field's own rule allows it; coordinates are bounded only by the largest length.
+RANGES: dict[str, tuple[float, float, str]] = {
+    "m": (1e-9, 100.0, "1 nm to 100 m"),
+    "Pa": (1e3, 1e13, "1 kPa to 10 TPa"),
+    "kg/m^3": (0.1, 1e5, "0.1 kg/m^3 to 1e5 kg/m^3"),
+    "kg": (1e-12, 1e5, "1 ng to 100 t"),
+    "kg m^2": (1e-24, 1e6, "1e-24 kg m^2 to 1e6 kg m^2"),
+    "N m/rad": (1e-9, 1e12, "1e-9 N m/rad to 1e12 N m/rad"),
+    "N m s/rad": (0.0, 1e12, "up to 1e12 N m s/rad"),
+    "N/m": (1e-6, 1e13, "1e-6 N/m to 1e13 N/m"),
+    "N s/m": (0.0, 1e12, "up to 1e12 N s/m"),
+    "1/s": (0.0, 1e9, "up to 1e9 1/s"),
+    "s": (0.0, 1.0, "up to 1 s"),
+    "rad": (0.0, 1e4, "up to 1e4 rad"),
+}
 
 # No notch hinge is a metre long: a bare number above this was meant in mm (bare numbers are SI).
 _LARGEST_HINGE = 1.0
@@ -92,15 +118,29 @@ def _fail(message: str):
     raise PydanticCustomError("flexdyn", message)
 
 
-def _si_scalar(value: Any, unit: str, field: str) -> float:
+def _si_scalar(value: Any, unit: str, field: str, *, position: bool = False) -> float:
+    """``value`` in the SI unit ``unit``, within :data:`RANGES` (a ``position`` only below the largest length)."""
     if isinstance(value, list | tuple | dict):
         _fail(f"{field} = {show(value)} is not a single quantity (expected a number or a string like "
               f"'1 {unit}')")
     try:
-        return float(to_si(value, unit, name=field))
+        si = float(to_si(value, unit, name=field))
     except InputError as error:
         _fail(str(error))
-    raise AssertionError  # unreachable: _fail raises
+    return _in_range(si, value, unit, field, position=position)
+
+
+def _in_range(si: float, raw: Any, unit: str, field: str, *, position: bool = False) -> float:
+    if unit not in RANGES or si == 0.0:
+        return si
+    low, high, words = RANGES[unit]
+    # The value in SI, where the user wrote another unit: "1e300 mm is 1e+297 m".
+    si_text = f" is {si:.3g} {unit}" if isinstance(raw, str) and not raw.strip().endswith(unit) else ""
+    if position and abs(si) > high:
+        _fail(f"{field} = {show(raw)}{si_text}: flexdyn takes coordinates within {high:g} {unit} of the origin")
+    if not position and not low <= abs(si) <= high:
+        _fail(f"{field} = {show(raw)}{si_text}, outside the range flexdyn accepts ({words})")
+    return si
 
 
 def _check_bounds(value: float, raw: Any, field: str, gt=None, ge=None, lt=None, le=None) -> float:
@@ -131,10 +171,10 @@ def _coordinate(value: Any, scale: float, field: str) -> float:
         _fail(f"{field} = {show(value)}: a coordinate is a number (in the file's length_unit) or a length "
               "string like '4.7 mm'")
     if isinstance(value, str):
-        return _si_scalar(value, "m", field)
+        return _si_scalar(value, "m", field, position=True)
     if not math.isfinite(value):
         _fail(f"{field} = {show(value)} is not finite")
-    return float(value) * scale
+    return _in_range(float(value) * scale, value, "m", field, position=True)
 
 
 def _point_value(value: Any, scale: float, field: str) -> tuple[float, float]:
@@ -150,6 +190,8 @@ def _point(value: Any, info: ValidationInfo) -> tuple[float, float]:
 def _polygon_value(value: Any, scale: float, field: str) -> tuple[tuple[float, float], ...]:
     if not isinstance(value, list | tuple) or not all(isinstance(p, list | tuple) for p in value):
         _fail(f"{field} = {show(value)}, expected a list of points [[x1, y1], [x2, y2], ...]")
+    if len(value) > MAX_VERTICES:
+        _fail(f"{field} has {len(value)} vertices, at most {MAX_VERTICES} are accepted")
     points = [_point_value(p, scale, f"{field} vertex {i + 1}") for i, p in enumerate(value)]
     if len(points) > 3 and np.allclose(points[0], points[-1], rtol=0, atol=1e-12):
         points = points[:-1]  # a closing repeat of the first vertex is harmless
@@ -172,9 +214,13 @@ def _circle_value(value: dict, scale: float, field: str) -> tuple[tuple[float, f
     cx, cy = _point_value(value["center"], scale, f"{field} center")
     radius = _check_bounds(_coordinate(value["radius"], scale, f"{field} radius"), value["radius"],
                            f"{field} radius", gt=0)
+    radius = _in_range(radius, value["radius"], "m", f"{field} radius")
     segments = value.get("segments", CIRCLE_SEGMENTS)
     if isinstance(segments, bool) or not isinstance(segments, int) or segments < 8:
         _fail(f"{field} segments = {show(segments)}, must be an integer >= 8")
+    if segments > MAX_SEGMENTS:
+        _fail(f"{field} segments = {show(segments)}, must be at most {MAX_SEGMENTS} (a finer polygon changes no "
+              "result and only slows the checks and the mesh)")
     step = 2 * math.pi / segments
     # The polygon's circumradius is chosen so that its area is the circle's: mass properties stay exact to
     # O(step^4) instead of O(step^2).
@@ -200,10 +246,11 @@ def _angle_or_vector(value: Any, field: str) -> float:
         return math.atan2(value[1], value[0])
     if isinstance(value, str):
         try:
-            return float(to_si(value, "rad", name=field))
+            angle = float(to_si(value, "rad", name=field))
         except InputError:
             _fail(f"{field} = {value!r} is not an angle (write '90 deg', a number in radians, or a direction "
                   "vector [x, y])")
+        return _in_range(angle, value, "rad", field)
     return _si_scalar(value, "rad", field)
 
 
@@ -312,7 +359,9 @@ def _custom_samples(raw: Any) -> tuple[np.ndarray, np.ndarray]:
             or not all(isinstance(p, list | tuple) and len(p) == 2 for p in raw):
         _fail(f"h = {show(raw)}, expected a list of at least 2 pairs [x, h] (x from the neck centre, h the "
               "thickness there; lengths as quantities like '1 mm' or SI numbers)")
-    xs = [_si_scalar(p[0], "m", f"h #{i + 1} x") for i, p in enumerate(raw)]
+    if len(raw) > MAX_VERTICES:
+        _fail(f"h has {len(raw)} samples, at most {MAX_VERTICES} are accepted")
+    xs = [_si_scalar(p[0], "m", f"h #{i + 1} x", position=True) for i, p in enumerate(raw)]
     hs = [_check_bounds(_si_scalar(p[1], "m", f"h #{i + 1} h"), p[1], f"h #{i + 1} h", gt=0)
           for i, p in enumerate(raw)]
     return (np.array(xs), np.array(hs))
@@ -430,7 +479,7 @@ class LumpedSpringEntry(_Entry):
     """One term of K_eq = sum c_i K_i."""
 
     hinge: Name
-    coefficient: quantity("", gt=0)
+    coefficient: quantity("", gt=0, le=1e12)
 
 
 class LumpedEntry(_Entry):
