@@ -130,12 +130,19 @@ def _si_scalar(value: Any, unit: str, field: str, *, position: bool = False) -> 
     return _in_range(si, value, unit, field, position=position)
 
 
+def _leading_number(text: str) -> float | None:
+    try:
+        return float(text.split()[0])
+    except (ValueError, IndexError):
+        return None
+
+
 def _in_range(si: float, raw: Any, unit: str, field: str, *, position: bool = False) -> float:
     if unit not in RANGES or si == 0.0:
         return si
     low, high, words = RANGES[unit]
     # The value in SI, where the user wrote another unit: "1e300 mm is 1e+297 m".
-    si_text = f" is {si:.3g} {unit}" if isinstance(raw, str) and not raw.strip().endswith(unit) else ""
+    si_text = f" is {si:.3g} {unit}" if isinstance(raw, str) and _leading_number(raw) != si else ""
     if position and abs(si) > high:
         _fail(f"{field} = {show(raw)}{si_text}: flexdyn takes coordinates within {high:g} {unit} of the origin")
     if not position and not low <= abs(si) <= high:

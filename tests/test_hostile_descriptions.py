@@ -1,0 +1,192 @@
+"""Hostile and unusual mechanism descriptions, as a new user writes them: every command gives a result or one exit-2
+message that names the file, the entry, the value and the rule; never a traceback, never a silent wrong answer.
+
+Each case here ended in a traceback (RecursionError, rich MarkupError, ARPACK error -9, "factor is exactly
+singular", "array must not contain infs or NaNs") or in a wrong answer (a mirrored drawing for a negative length
+unit, metres for an empty one, f1 = 1.8e146 Hz for a density of 1e-300 kg/m^3) before the fix it guards.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flexdyn.cli import main
+from flexdyn.mechanism import example_path, schema
+
+BASE = example_path("single-hinge-lever").read_text()
+
+
+def write(tmp_path: Path, text: str, name: str = "m.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def refused(capsys, argv: list[str], *words: str) -> str:
+    """The command exits 2 with one ``flexdyn: error:`` message holding every word; no traceback."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.startswith("flexdyn: error: "), err
+    assert err.count("flexdyn: error:") == 1
+    for word in words:
+        assert word in err, (word, err)
+    return err
+
+
+# ------------------------------------------------------------------------------------------------ TOML itself
+
+
+@pytest.mark.parametrize("text", [
+    "x = " + "[" * 5000 + "]" * 5000,                       # tomllib's own recursion
+    "x = " + "{a = " * 3000 + "1" + "}" * 3000,
+    "x = " + "[" * 40 + "]" * 40,                           # parses, but deeper than any description
+])
+def test_deep_nesting_is_refused_naming_the_file(tmp_path, capsys, text):
+    path = write(tmp_path, text)
+    refused(capsys, ["check", str(path)], f"{path}:", "nest")
+
+
+def test_a_byte_order_mark_is_read(tmp_path, capsys):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + BASE.encode())
+    assert main(["analyze", str(path), "--json"]) == 0
+    with_bom = json.loads(capsys.readouterr().out)
+    assert main(["analyze", "single-hinge-lever", "--json"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert with_bom["modes"] == plain["modes"]
+
+
+# ------------------------------------------------------------------------------------- names are only text
+
+
+MARKUP = (BASE.replace('name = "Single-hinge lever"', 'name = "[/] lever [bold]x"')
+          .replace('"lever"', '"[/lever]"').replace('name = "H1"', 'name = "[red]H1[/]"')
+          .replace('name = "tip"', 'name = "[/]tip"'))
+
+
+@pytest.mark.parametrize("argv", [["check"], ["analyze"], ["simulate", "--excite", "pulse:[/]tip:10 N:2 ms"],
+                                  ["fem", "--elements-across-neck", "1", "--modes", "2"]])
+def test_names_with_rich_markup_are_printed_as_written(tmp_path, capsys, argv):
+    """A valid file whose names look like rich markup crashed `check` and `fem` (MarkupError)."""
+    path = write(tmp_path, MARKUP)
+    assert main([argv[0], str(path), *argv[1:]]) == 0, capsys.readouterr().err
+    out = capsys.readouterr().out
+    assert "[/]tip" in out or "[red]H1[/]" in out or "[/lever]" in out
+
+
+# --------------------------------------------------------------------------------- physically sensible bounds
+
+CUSTOM = 'material = { name = "steel", E = "205 GPa", nu = 0.3, rho = "7850 kg/m^3" }'
+
+
+@pytest.mark.parametrize(("old", "new", "words"), [
+    ('material = "AISI 1045"', CUSTOM.replace("7850 kg/m^3", "1e-300 kg/m^3"), ("[material]", "rho", "0.1 kg/m^3")),
+    ('material = "AISI 1045"', CUSTOM.replace("205 GPa", "1e300 Pa"), ("[material]", "E", "10 TPa")),
+    ('material = "AISI 1045"', CUSTOM.replace("205 GPa", "1 Pa"), ("[material]", "E", "1 kPa")),
+    ('thickness = "10 mm"', 'thickness = "1e300 mm"', ("[plate]", "thickness", "1e+297 m", "100 m")),
+    ('thickness = "10 mm"', 'thickness = "1e-12 mm"', ("[plate]", "thickness", "1 nm")),
+    ("[64.7, -5], [64.7, 5]", "[1e300, -5], [1e300, 5]", ("body 'lever'", "outline vertex 2", "100 m")),
+    ('R = "4.7 mm"', 'R = "1e-300 mm"', ("hinge 'H1'", "R = 1e-300 mm", "1 nm")),
+    ('axis = "0 deg"', 'axis = "1e30 deg"', ("hinge 'H1'", "axis", "1e4 rad")),
+    ("[damping]", '[[sensor]]\nname = "acc"\nport = "tip"\nmass = "1e9 kg"\n[damping]', ("sensor 'acc'", "100 t")),
+])
+@pytest.mark.parametrize("command", ["check", "analyze"])
+def test_magnitudes_outside_physical_ranges_are_refused(tmp_path, capsys, old, new, words, command):
+    assert old in BASE
+    path = write(tmp_path, BASE.replace(old, new, 1))
+    refused(capsys, [command, str(path)], f"{path}:", *words)
+
+
+def test_every_range_is_documented():
+    text = (Path(__file__).resolve().parents[1] / "docs" / "mechanism.md").read_text()
+    for unit, (_, _, words) in schema.RANGES.items():
+        assert words in text, (unit, words)
+
+
+@pytest.mark.parametrize(("unit", "words"), [
+    ("(-1) * mm", "must be positive"),      # was a mirror image of the drawing
+    ("0 * mm", "must be positive"),
+    ("", "length_unit is empty"),           # was metres
+    ("   ", "length_unit is empty"),
+    ("1e300 * m", "between 1e-09 m"),
+    ("kg", "is not a unit of length"),
+])
+def test_length_unit_must_be_a_positive_length(tmp_path, capsys, unit, words):
+    path = write(tmp_path, BASE.replace('length_unit = "mm"', f'length_unit = "{unit}"'))
+    refused(capsys, ["analyze", str(path)], f"{path}:", "length_unit", words)
+
+
+def test_a_length_unit_in_parentheses_still_scales(tmp_path, capsys):
+    """The unit is parsed as one factor, so "0.5 * mm" scales every coordinate by 0.5 mm, not by 0.5 then mm."""
+    scaled = BASE.replace('length_unit = "mm"', 'length_unit = "1e-3 * m"')
+    assert main(["analyze", str(write(tmp_path, scaled)), "--json"]) == 0
+    one = json.loads(capsys.readouterr().out)
+    assert main(["analyze", "single-hinge-lever", "--json"]) == 0
+    assert one["modes"] == json.loads(capsys.readouterr().out)["modes"]
+
+
+@pytest.mark.parametrize(("count", "words"), [(100_000_000, "at most 10000"), (7, ">= 8")])
+def test_hole_segment_counts_are_bounded(tmp_path, capsys, count, words):
+    """segments = 1e8 grew to 14 GB before a word was said."""
+    hole = f'holes = [{{ center = [34.7, 0], radius = 2, segments = {count} }}]\n'
+    text = BASE.replace('outline = [[4.7, -5], [64.7, -5], [64.7, 5], [4.7, 5]]',
+                        'outline = [[4.7, -5], [64.7, -5], [64.7, 5], [4.7, 5]]\n' + hole)
+    refused(capsys, ["check", str(write(tmp_path, text))], "hole #1 segments", words)
+
+
+# ----------------------------------------------------------------------------- what analyze and fem cannot do
+
+STIFFNESS_ONLY = (BASE.replace('profile = { type = "circular", R = "4.7 mm", t = "0.6 mm" }',
+                               'stiffness = "18 N m/rad"').replace('model = "lobontiu"\n', ""))
+
+
+def test_fe_of_a_stiffness_only_hinge_names_the_file(tmp_path, capsys):
+    path = write(tmp_path, STIFFNESS_ONLY)
+    assert main(["check", str(path)]) == 0        # a valid description: the PRB model needs no geometry
+    capsys.readouterr()
+    refused(capsys, ["fem", str(path)], f"{path}: hinge 'H1'", "notch geometry")
+
+
+@pytest.mark.parametrize("argv", [["check"], ["analyze"]])
+def test_compliance_model_without_a_profile_is_refused_by_check_too(tmp_path, capsys, argv):
+    path = write(tmp_path, 'hinge_model = "compliance"\n' + STIFFNESS_ONLY)
+    refused(capsys, [argv[0], str(path)], f"{path}: hinge 'H1'", 'hinge_model = "compliance"', "profile")
+
+
+def test_the_flag_is_named_when_the_flag_asked_for_it(tmp_path, capsys):
+    path = write(tmp_path, STIFFNESS_ONLY)
+    refused(capsys, ["analyze", str(path), "--hinge-model", "compliance"], f"{path}:", "--hinge-model compliance")
+
+
+# ----------------------------------------------------------------------------------------- the last resort
+
+
+def test_an_internal_error_is_one_line_that_says_it_is_a_bug(tmp_path, capsys, monkeypatch):
+    import flexdyn.cli.check as check
+
+    def broken(file, hinge_model=None):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr(check, "load_mechanism", broken)
+    monkeypatch.delenv("FLEXDYN_DEBUG", raising=False)
+    assert main(["check", "single-hinge-lever"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and err.count("\n") == 1
+    assert "internal error" in err and "ZeroDivisionError" in err and "bug in flexdyn" in err
+
+
+def test_numpy_warnings_do_not_come_before_the_message(tmp_path, capsys, monkeypatch):
+    import flexdyn.cli.check as check
+    from flexdyn.errors import InputError
+
+    def noisy(file, hinge_model=None):
+        np.log(np.zeros(3)) / np.zeros(3)     # divide-by-zero and invalid-value RuntimeWarnings
+        raise InputError("m.toml: body 'b': rule")
+
+    monkeypatch.setattr(check, "load_mechanism", noisy)
+    err = refused(capsys, ["check", "x"], "m.toml: body 'b': rule")
+    assert "RuntimeWarning" not in err
