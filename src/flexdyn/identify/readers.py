@@ -28,6 +28,8 @@ import csv
 import io
 import os
 import re
+import struct
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +38,7 @@ from ..errors import InputError
 from ..units import registry, to_si
 from .record import QUANTITIES, Record
 
-__all__ = ["check_record", "detect_clipping", "read_record"]
+__all__ = ["check_record", "detect_clipping", "numeric_samples", "read_record", "sampling_rate"]
 
 MIN_SAMPLES = 64
 
@@ -151,6 +153,21 @@ def _check_time(time: np.ndarray, source: str) -> float:
             f"{dt:.6g} s (tolerance 0.1 %); resample to a uniform grid first"
         )
     return dt
+
+
+def sampling_rate(value, where: str) -> float:
+    """A sampling rate in Hz from ``value`` (``25600``, ``"25600"``, ``"25.6 kHz"``), checked finite and > 0.
+
+    ``where`` names the value for the message (``"--fs"``, ``"r.csv: sampling rate in the header"``).
+    """
+    text = str(value).strip()
+    try:
+        rate = float(text)  # a bare number is Hz (float() also reads nan and inf: refused below)
+    except ValueError:
+        rate = float(to_si(text, "Hz", name=where))
+    if not (np.isfinite(rate) and rate > 0 and np.isfinite(1.0 / rate)):
+        raise InputError(f"{where} = {text}: a sampling rate must be a finite number > 0 Hz")
+    return rate
 
 
 # ---------------------------------------------------------------------------------------------- roles
@@ -310,160 +327,340 @@ _HEADER_UNIT = re.compile(r"^\s*(.*?)\s*[\[\(]\s*(.*?)\s*[\]\)]\s*$")
 _FS_COMMENT = re.compile(r"(?:fs|sampling[ _]?rate|sample[ _]?rate)\s*[:=]\s*([^\s,;]+(?:\s*[a-zA-Z]+)?)", re.I)
 
 
-def _read_csv(path: Path, fs, channel, quantity) -> Record:
-    source = path.name
+def _split_cells(line: str, delimiter: str) -> list[str]:
+    parts = line.split() if delimiter == " " else next(csv.reader([line], delimiter=delimiter), [])
+    return [p.strip() for p in parts]
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
+
+
+def _bad_row(lines: list[str], numbers: list[int], delimiter: str) -> str:
+    """Where the data rows stop being a table of numbers: the file's line number, the cell and why."""
+    width = None
+    for line, number in zip(lines, numbers, strict=True):
+        cells = _split_cells(line, delimiter)
+        for k, cell in enumerate(cells):
+            if not _is_number(cell):
+                return f"line {number}, cell {k + 1}: {cell[:40]!r} is not a number"
+        if width is not None and len(cells) != width:
+            return f"line {number} has {len(cells)} cells, the rows above {width}"
+        width = len(cells)
+    return "the rows are not a table of numbers"
+
+
+def _parse_numbers(lines: list[str], numbers: list[int], delimiter: str, source: str) -> np.ndarray:
+    """The data rows as a 2-D table of floats; quoted cells (``"0.25"``, spreadsheet exports) are unquoted."""
+    try:
+        return np.loadtxt(io.StringIO("\n".join(lines)), delimiter=None if delimiter == " " else delimiter, ndmin=2)
+    except ValueError:
+        pass
+    rows = [_split_cells(line, delimiter) for line in lines]
+    if len({len(row) for row in rows}) == 1 and all(_is_number(cell) for row in rows for cell in row):
+        return np.array([[float(cell) for cell in row] for row in rows], dtype=float)
+    hint = ""
+    if delimiter != "," and any(re.search(r"\d,\d", line) for line in lines[:20]):
+        hint = "; numbers must use a decimal point, not a decimal comma"
+    raise InputError(f"{source}: cannot read the numbers: {_bad_row(lines, numbers, delimiter)}{hint}")
+
+
+def _csv_lines(path: Path, source: str) -> tuple[list[str], list[str], list[int]]:
+    """(comment lines, other non-empty lines, their line numbers in the file) of a text record."""
     try:
         text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
         raise InputError(f"{source}: not a text file (CSV must be UTF-8 or ASCII)") from None
+    if "\x00" in text:
+        raise InputError(f"{source}: not a text file (it holds NUL bytes; CSV must be UTF-8 or ASCII text)")
     lines = text.splitlines()
     comments = [ln for ln in lines if ln.lstrip().startswith("#")]
-    body = [ln for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    numbers = [i + 1 for i, ln in enumerate(lines) if ln.strip() and not ln.lstrip().startswith("#")]
+    return comments, [lines[i - 1] for i in numbers], numbers
+
+
+def _csv_header(first: list[str]) -> tuple[list[str], list[str]]:
+    """Channel names and units of a header row (``acc [m/s^2]``, ``time (s)``)."""
+    if len(first) > 1 and not first[-1]:
+        first = first[:-1]  # a trailing delimiter on the header line names no column
+    names, units = [], []
+    for token in first:
+        match = _HEADER_UNIT.match(token)
+        name, unit = (match.group(1), match.group(2)) if match else (token, "")
+        names.append(name)
+        units.append(unit)
+    return names, units
+
+
+def _read_csv(path: Path, fs, channel, quantity) -> Record:
+    source = path.name
+    comments, body, numbers = _csv_lines(path, source)
     if not body:
         raise InputError(f"{source}: no data rows")
     if fs is None:
         for comment in comments:
             match = _FS_COMMENT.search(comment)
             if match:
-                value = match.group(1)
-                fs = to_si(value if not value.replace(".", "").replace("e", "").isdigit() else float(value), "Hz",
-                           name=f"{source}: sampling rate in the header")
+                fs = sampling_rate(match.group(1), f"{source}: sampling rate in the header")
                 break
-    sample = "\n".join(body[:20])
     try:
-        delimiter = csv.Sniffer().sniff(sample, delimiters=",;\t ").delimiter
+        delimiter = csv.Sniffer().sniff("\n".join(body[:20]), delimiters=",;\t ").delimiter
     except csv.Error:
         delimiter = ","
-
-    def split(line):
-        parts = line.split() if delimiter == " " else next(csv.reader([line], delimiter=delimiter))
-        return [p.strip() for p in parts]
-
-    first = split(body[0])
-
-    def numeric(token):
-        try:
-            float(token)
-            return True
-        except ValueError:
-            return False
-
-    header = not all(numeric(tok) for tok in first if tok)
-    if header and len(first) > 1 and not first[-1]:
-        first = first[:-1]  # a trailing delimiter on the header line names no column
-    names, units = [], []
+    header_line = body[0].strip()
+    first = _split_cells(body[0], delimiter)
+    header = not all(_is_number(tok) for tok in first if tok)
     if header:
-        for token in first:
-            match = _HEADER_UNIT.match(token)
-            name, unit = (match.group(1), match.group(2)) if match else (token, "")
-            names.append(name)
-            units.append(unit)
-        data_lines = body[1:]
-        if not data_lines:
-            raise InputError(f"{source}: no data rows (only the header {body[0].strip()!r})")
-    else:
-        data_lines = body
-    if delimiter != " " and data_lines and all(line.rstrip().endswith(delimiter) for line in data_lines):
+        names, units = _csv_header(first)
+        body, numbers = body[1:], numbers[1:]
+        if not body:
+            raise InputError(f"{source}: no data rows (only the header {header_line!r})")
+    if delimiter != " " and all(line.rstrip().endswith(delimiter) for line in body):
         # spreadsheet and DAQ exports end every row with the delimiter: an empty last column, not data
-        data_lines = [line.rstrip()[:-1] for line in data_lines]
-    try:
-        table = np.loadtxt(io.StringIO("\n".join(data_lines)), delimiter=None if delimiter == " " else delimiter,
-                           ndmin=2)
-    except ValueError as error:
-        hint = ""
-        if delimiter != "," and any(re.search(r"\d,\d", line) for line in data_lines[:20]):
-            hint = "; numbers must use a decimal point, not a decimal comma"
-        raise InputError(f"{source}: cannot read the numbers ({error}){hint}") from None
+        body = [line.rstrip()[:-1] for line in body]
+    table = _parse_numbers(body, numbers, delimiter, source)
     if not header:
         names = [str(i) for i in range(table.shape[1])]
         units = [""] * table.shape[1]
     if len(names) != table.shape[1]:
         raise InputError(f"{source}: header has {len(names)} columns, the data {table.shape[1]}")
-    dt = None if fs is None else 1.0 / float(fs)
+    dt = None if fs is None else 1.0 / fs
     return _assemble(source, names, units, [table[:, i] for i in range(table.shape[1])], dt, channel, quantity)
+
+
+def _kind_problem(dtype: np.dtype) -> str | None:
+    """Why samples of ``dtype`` are not numbers, or ``None`` when they are (integer or float; complex later)."""
+    if dtype.kind in "iufc":
+        return None
+    words = {
+        "U": "text", "S": "byte strings", "O": "Python objects", "b": "booleans", "M": "dates", "m": "durations",
+        "V": "raw bytes",
+    }
+    return f"{words.get(dtype.kind, 'non-numbers')} (dtype {dtype.str.lstrip('<>|=')})"
+
+
+def numeric_samples(values, source: str) -> np.ndarray:
+    """``values`` as a float array, or :class:`InputError` naming ``source`` when they are not real numbers.
+
+    Integer and float samples are converted; complex ones only when every imaginary part is exactly zero (a
+    free decay is real: a complex array is an FRF or an analytic signal, and dropping its imaginary part would
+    be a silent wrong answer). Text (even numeric text), booleans, dates and objects are refused.
+    """
+    array = np.asarray(values)
+    problem = _kind_problem(array.dtype)
+    if problem is not None:
+        raise InputError(f"{source}: the samples are {problem}, not numbers; a record must hold integer or "
+                         f"floating-point samples")
+    if array.dtype.kind == "c":
+        imaginary = np.abs(array.imag)
+        if np.any(imaginary != 0):
+            k = int(np.argmax(imaginary))
+            raise InputError(
+                f"{source}: complex samples with a non-zero imaginary part (largest {float(imaginary.flat[k]):.6g} "
+                f"at sample {k}); a free decay is real: save its real time series (a spectrum or FRF is not a decay)"
+            )
+        array = array.real
+    return np.asarray(array, dtype=float)
+
+
+def _npy_columns(array: np.ndarray, source: str) -> tuple[list[str], list[np.ndarray]]:
+    """Channel names and sample columns of an NPY array: structured (one field per channel) or plain."""
+    if array.dtype.names:
+        names = list(array.dtype.names)
+        columns = []
+        for name in names:
+            field = array.dtype.fields[name][0]
+            if field.shape:
+                raise InputError(f"{source}: field '{name}' holds an array of shape {field.shape} per sample; each "
+                                 f"field of a structured array must be one number per sample")
+            columns.append(numeric_samples(array[name], f"{source}: field '{name}'").ravel())
+        return names, columns
+    if array.ndim == 0:
+        raise InputError(f"{source}: a 0-d array (a single number), not a record; save the samples as a 1-D or "
+                         f"2-D array")
+    if array.size == 0:
+        raise InputError(f"{source}: the array is empty (shape {tuple(array.shape)}); no samples to analyse")
+    if array.ndim > 2:
+        raise InputError(f"{source}: array of shape {tuple(array.shape)}, expected 1-D or 2-D (channels x samples)")
+    array = numeric_samples(array, source)
+    if array.ndim == 1:
+        array = array[None, :]
+    if array.shape[0] > array.shape[1]:
+        array = array.T  # channels along the short axis
+    return [str(i) for i in range(array.shape[0])], list(array)
 
 
 def _read_npy(path: Path, fs, channel, quantity) -> Record:
     source = path.name
     try:
         array = np.load(path, allow_pickle=False)
-    except (ValueError, OSError) as error:
-        raise InputError(f"{source}: not a NumPy array file ({error})") from None
-    if array.dtype.names:
-        names = list(array.dtype.names)
-        columns = [np.asarray(array[n], dtype=float).ravel() for n in names]
-        units = [""] * len(names)
-    else:
-        array = np.asarray(array, dtype=float)
-        if array.ndim == 1:
-            array = array[None, :]
-        if array.ndim != 2:
-            raise InputError(f"{source}: array of shape {array.shape}, expected 1-D or 2-D (channels x samples)")
-        if array.shape[0] > array.shape[1]:
-            array = array.T  # channels along the short axis
-        columns = list(array)
-        names = [str(i) for i in range(len(columns))]
-        units = [""] * len(columns)
-    dt = None if fs is None else 1.0 / float(fs)
-    return _assemble(source, names, units, columns, dt, channel, quantity)
+    except (ValueError, OSError, EOFError) as error:
+        reason = str(error) or "the file is empty"
+        raise InputError(f"{source}: not a NumPy array file ({reason})") from None
+    if not isinstance(array, np.ndarray):  # np.load opens a zip (.npz) archive whatever the suffix
+        array.close()
+        raise InputError(f"{source}: not a NumPy array file (it is a .npz archive of several arrays); save one "
+                         f"array with numpy.save")
+    names, columns = _npy_columns(array, source)
+    dt = None if fs is None else 1.0 / fs
+    return _assemble(source, names, [""] * len(names), columns, dt, channel, quantity)
+
+
+def _uff_sets(path: Path, source: str) -> list[dict]:
+    """The type-58 data sets of a UFF file; any failure of pyuff (bare Exceptions, key errors) as InputError."""
+    import pyuff
+
+    try:
+        uff = pyuff.UFF(str(path))
+        types = [int(t) for t in uff.get_set_types()]
+    except Exception as error:  # pyuff raises bare Exceptions (and worse) for malformed files
+        raise InputError(f"{source}: not a readable UFF file ({error or type(error).__name__})") from None
+    if not types:
+        raise InputError(f"{source}: not a readable UFF file: no data set found (a universal file holds blocks "
+                         f"between lines '    -1'; is the file cut short or of another format?)")
+    indices = [i for i, t in enumerate(types) if t == 58]
+    if not indices:
+        found = ", ".join(str(t) for t in sorted(set(types)))
+        raise InputError(f"{source}: no UFF type 58 (function at nodal DOF) data set; found types {found}")
+    try:
+        sets = uff.read_sets(indices)
+        sets = [sets] if isinstance(sets, dict) else list(sets)
+        for dataset in sets:
+            dataset["data"], dataset["x"] = np.asarray(dataset["data"]), np.asarray(dataset["x"])
+    except Exception as error:  # a set that pyuff cannot parse: truncated, garbled numbers, missing fields
+        reason = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
+        raise InputError(f"{source}: not a readable UFF file: a type 58 set cannot be read ({reason})") from None
+    return sets
+
+
+def _uff_channel(dataset: dict, k: int, source: str) -> tuple[str, str, np.ndarray, np.ndarray, int]:
+    """(name, unit, samples, times, ordinate data type) of UFF type 58 set ``k``, checked: a real time response."""
+    try:
+        func_type = int(dataset.get("func_type", 0))
+        spec = int(dataset.get("ordinate_spec_data_type", 0))
+    except (TypeError, ValueError):
+        raise InputError(f"{source}: UFF set {k}: function or data type is not an integer") from None
+    label = str(dataset.get("id1", "")).strip()
+    if func_type not in (0, 1):
+        raise InputError(
+            f"{source}: UFF set {k} ('{label}') has function type {func_type}; need a time response (1)"
+        )
+    name = label if label and label != "NONE" else f"{dataset.get('rsp_node', k)}{dataset.get('rsp_dir', '')}"
+    unit = str(dataset.get("ordinate_axis_units_lab", "")).strip()
+    samples = numeric_samples(dataset["data"], f"{source}: UFF set {k} ('{name}')").ravel()
+    times = numeric_samples(dataset["x"], f"{source}: UFF set {k} ('{name}') abscissa").ravel()
+    if samples.size == 0:
+        raise InputError(f"{source}: UFF set {k} ('{name}') holds no samples")
+    if times.size != samples.size:
+        raise InputError(f"{source}: UFF set {k} ('{name}'): {samples.size} samples but {times.size} times")
+    return name, "" if unit == "NONE" else unit, samples, times, spec
 
 
 def _read_uff(path: Path, fs, channel, quantity) -> Record:
-    import pyuff
-
     source = path.name
-    try:
-        uff = pyuff.UFF(str(path))
-        types = list(uff.get_set_types())
-    except Exception as error:  # pyuff raises bare Exceptions for malformed files
-        raise InputError(f"{source}: not a readable UFF file ({error})") from None
-    indices = [i for i, t in enumerate(types) if int(t) == 58]
-    if not indices:
-        raise InputError(f"{source}: no UFF type 58 (function at nodal DOF) data set; found types {types}")
-    sets = uff.read_sets(indices)
-    sets = [sets] if isinstance(sets, dict) else list(sets)
-    names, units, columns, roles, times = [], [], [], {}, []
+    sets = _uff_sets(path, source)
+    names, units, columns, roles, times, specs = [], [], [], {}, [], []
     for k, dataset in enumerate(sets):
-        func_type = int(dataset.get("func_type", 0))
-        label = str(dataset.get("id1", "")).strip()
-        if func_type not in (0, 1):
-            raise InputError(
-                f"{source}: UFF set {k} ('{label}') has function type {func_type}; need a time response (1)"
-            )
-        name = label if label and label != "NONE" else f"{dataset.get('rsp_node', k)}{dataset.get('rsp_dir', '')}"
+        name, unit, samples, time, spec = _uff_channel(dataset, k, source)
         names.append(name)
-        unit = str(dataset.get("ordinate_axis_units_lab", "")).strip()
-        units.append("" if unit == "NONE" else unit)
-        columns.append(np.real(np.asarray(dataset["data"])).astype(float))
-        spec = int(dataset.get("ordinate_spec_data_type", 0))
+        units.append(unit)
+        columns.append(samples)
+        times.append(time)
+        specs.append(spec)
         if spec in _UFF_FORCE:
             roles[k] = "force"
-        times.append(np.asarray(dataset["x"], dtype=float))
     lengths = {c.size for c in columns}
     if len(lengths) != 1:
         raise InputError(f"{source}: the UFF time series have different lengths {sorted(lengths)}")
-    if quantity is None and channel is None:
-        pass
-    record_time = times[0]
-    dt = None if fs is None else 1.0 / float(fs)
-    record = _assemble(source, names, units, columns, dt, channel, quantity, roles=roles, time_known=record_time)
+    for k, time in enumerate(times[1:], start=1):
+        if not np.allclose(time, times[0], rtol=0, atol=1e-6 * abs(float(times[0][-1] - times[0][0])) + 1e-300):
+            raise InputError(f"{source}: UFF sets 0 ('{names[0]}') and {k} ('{names[k]}') have different time "
+                             f"axes; the channels of one record must share their samples' times")
+    dt = None if fs is None else 1.0 / fs
+    record = _assemble(source, names, units, columns, dt, channel, quantity, roles=roles, time_known=times[0])
     if quantity is None and not record.unit:
-        index = names.index(record.channel) if record.channel in names else None
-        spec = int(sets[index].get("ordinate_spec_data_type", 0)) if index is not None else 0
+        spec = specs[names.index(record.channel)] if record.channel in names else 0
         if spec in _UFF_QUANTITY:
             record = Record(**{**record.__dict__, "quantity": _UFF_QUANTITY[spec],
                                "assumptions": tuple(a for a in record.assumptions if "quantity" not in a)})
     return record
 
 
+def _wav_layout(path: Path, source: str) -> dict:
+    """What a WAV header declares (channels, rate, frames) and how many frames the file really holds.
+
+    Walks the RIFF chunks itself (``RIFF``/``RIFX``; ``RF64`` is left to scipy), so that a file cut short is
+    measured against its header rather than read in part.
+    """
+    unreadable = f"{source}: not a readable WAV file"
+    with open(path, "rb") as handle:
+        head = handle.read(12)
+        if len(head) < 12 or head[8:12] != b"WAVE" or head[:4] not in (b"RIFF", b"RIFX", b"RF64"):
+            raise InputError(f"{unreadable} (no RIFF/WAVE header: {len(head)} bytes, starting {head[:4]!r})")
+        if head[:4] == b"RF64":
+            return {}
+        order = "<" if head[:4] == b"RIFF" else ">"
+        layout = {}
+        while "frames" not in layout:
+            chunk = handle.read(8)
+            if len(chunk) < 8:
+                raise InputError(f"{unreadable} (the header ends before the data chunk: cut short?)")
+            name, size = chunk[:4], struct.unpack(order + "I", chunk[4:])[0]
+            if name == b"fmt ":
+                fmt = handle.read(size)
+                if len(fmt) < 16:
+                    raise InputError(f"{unreadable} (its format chunk is cut short)")
+                _, channels, rate, _, block_align, _ = struct.unpack(order + "HHIIHH", fmt[:16])
+                layout.update(channels=channels, rate=rate, block_align=block_align)
+                handle.seek(size % 2, os.SEEK_CUR)
+            elif name == b"data":
+                if "channels" not in layout:
+                    raise InputError(f"{unreadable} (the data chunk comes before the format chunk)")
+                start = handle.tell()
+                available = handle.seek(0, os.SEEK_END) - start
+                width = max(layout["block_align"], 1)
+                layout.update(frames=size // width, available=min(size, available) // width)
+            else:
+                handle.seek(size + size % 2, os.SEEK_CUR)  # chunks are padded to an even size
+    return layout
+
+
+def _check_wav_layout(layout: dict, source: str) -> None:
+    if not layout:
+        return
+    if layout["channels"] == 0:
+        raise InputError(f"{source}: the WAV header declares 0 channels; no samples to read")
+    sampling_rate(layout["rate"], f"{source}: sampling rate in the WAV header")
+    if layout["frames"] == 0:
+        raise InputError(f"{source}: the WAV file holds no samples (its data chunk is empty)")
+    if layout["available"] < layout["frames"]:
+        # refused, not read in part: a cut file is an interrupted recording or copy, and half of it analysed
+        # without a word would be a different record from the one the user means
+        raise InputError(
+            f"{source}: truncated WAV file: {layout['available']} samples per channel present of the "
+            f"{layout['frames']} its header declares (an interrupted recording or copy); copy or export it again"
+        )
+
+
 def _read_wav(path: Path, fs, channel, quantity) -> Record:
     from scipy.io import wavfile
 
     source = path.name
+    _check_wav_layout(_wav_layout(path, source), source)
     try:
-        rate, data = wavfile.read(str(path))
-    except (ValueError, OSError) as error:
-        raise InputError(f"{source}: not a readable WAV file ({error})") from None
+        with warnings.catch_warnings():
+            # scipy's WavFileWarnings (unknown chunks skipped, EOF): the layout check above has judged the file
+            warnings.simplefilter("ignore", wavfile.WavFileWarning)
+            rate, data = wavfile.read(str(path))
+    except Exception as error:  # scipy raises ValueError, struct.error, ZeroDivisionError... for broken headers
+        raise InputError(f"{source}: not a readable WAV file ({error or type(error).__name__})") from None
+    if data.size == 0:
+        raise InputError(f"{source}: the WAV file holds no samples")
+    rate = sampling_rate(rate, f"{source}: sampling rate in the WAV header")
     full_scale = None
     if np.issubdtype(data.dtype, np.integer):
         info = np.iinfo(data.dtype)
@@ -483,8 +680,8 @@ def _read_wav(path: Path, fs, channel, quantity) -> Record:
                 raise InputError(f"{source}: channel {i} is clipped (overload): {clipped}")
     if full_scale is not None:
         data = data / full_scale
-    if fs is not None and abs(float(fs) - rate) > 1e-9 * rate:
-        raise InputError(f"{source}: --fs {fs:g} Hz disagrees with the WAV header ({rate} Hz)")
+    if fs is not None and abs(fs - rate) > 1e-9 * rate:
+        raise InputError(f"{source}: --fs {fs:g} Hz disagrees with the WAV header ({rate:g} Hz)")
     names = [str(i) for i in range(data.shape[1])]
     record = _assemble(source, names, [""] * len(names), list(data.T), 1.0 / rate, channel, quantity)
     if full_scale is None:
@@ -517,14 +714,16 @@ def read_record(
         ``acceleration``, ``velocity`` or ``displacement`` when the file does not say.
     """
     path = Path(path)
-    if not path.is_file():
+    if path.is_dir():
+        raise InputError(f"{path}: is a directory, not a record file; give the record files in it")
+    if not path.exists():
         raise InputError(f"{path}: no such file")
+    if not path.is_file():
+        raise InputError(f"{path}: not a regular file (a pipe, socket or device); give a record file")
     if quantity is not None and quantity not in QUANTITIES:
         raise InputError(f"--quantity {quantity!r}: must be one of {', '.join(QUANTITIES)}")
     if fs is not None:
-        fs = float(to_si(fs, "Hz", name="--fs"))
-        if fs <= 0:
-            raise InputError(f"--fs {fs:g} Hz: must be > 0")
+        fs = sampling_rate(fs, "--fs")
     reader = _READERS.get(path.suffix.lower())
     if reader is None:
         raise InputError(f"{path.name}: unknown file type {path.suffix!r}; use {', '.join(sorted(_READERS))}")
