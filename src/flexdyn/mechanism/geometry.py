@@ -205,10 +205,9 @@ class _Shapes:
         shapely.prepare(polys)
         return polys
 
-    def inside(self, points: np.ndarray) -> np.ndarray:
-        """Which of the points (k, 2) are inside the outline and outside every hole (on a ring: either)."""
+    def inside(self, x, y) -> np.ndarray:
+        """Which of the points (x, y) are inside the outline and outside every hole (on a ring: either)."""
         outer, *holes = self.areas
-        x, y = points[:, 0], points[:, 1]
         inside = shapely.contains_xy(outer, x, y)
         for hole in holes:
             inside &= ~shapely.contains_xy(hole, x, y)
@@ -232,6 +231,17 @@ class _Shapes:
         return start, end, shapely.STRtree(shapely.linestrings(np.stack([start, end], axis=1)))
 
 
+def _unchanged(kept: tuple[tuple[np.ndarray, ...], _Shapes], given: tuple) -> bool:
+    """Are ``given`` the arrays a kept entry was built for, with the same vertices?
+
+    Arrays that own their data and are read-only are trusted; others are compared with the kept copy.
+    """
+    arrays, shapes = kept
+    return all(a is b for a, b in zip(arrays, given, strict=True)) and all(
+        (not a.flags.writeable and a.base is None) or (a.shape == c.shape and bool((a == c).all()))
+        for a, c in zip(arrays, shapes.rings, strict=True))
+
+
 def _shapes(outline, holes=()) -> _Shapes:
     """The geometries of the region ``(outline, holes)``, reused while the same arrays hold the same vertices.
 
@@ -239,14 +249,13 @@ def _shapes(outline, holes=()) -> _Shapes:
     compared at every use: an array changed in place gets new geometries.
     """
     given = (outline, *holes)
-    rings = tuple(_as_polygon(r) for r in given)
-    if sum(len(r) for r in rings) < _KEEP_FROM or not all(isinstance(r, np.ndarray) for r in given):
-        return _Shapes(rings)
     key = tuple(map(id, given))
     with _kept_lock:
         kept = _kept.pop(key, None)
-    if kept is None or not all(a is b for a, b in zip(kept[0], given, strict=True)) or not all(
-            np.array_equal(c, r) for c, r in zip(kept[1].rings, rings, strict=True)):
+    if kept is None or not _unchanged(kept, given):
+        rings = tuple(_as_polygon(r) for r in given)
+        if sum(len(r) for r in rings) < _KEEP_FROM or not all(isinstance(r, np.ndarray) for r in given):
+            return _Shapes(rings)
         kept = (given, _Shapes(tuple(r.copy() for r in rings)))
     with _kept_lock:
         _kept[key] = kept  # most recently used last
@@ -284,7 +293,7 @@ def locate(point, outline, holes=(), tol: float = 0.0) -> str:
     shapes = _shapes(outline, holes)
     if shapely.dwithin(shapes.boundary, shapely.points(p), tol):
         return "boundary"
-    return "inside" if shapes.inside(p[None, :])[0] else "outside"
+    return "inside" if shapes.inside(p[0], p[1]) else "outside"
 
 
 def segment_in_region(a, b, outline, holes=(), tol: float = 0.0, samples: int = 65) -> bool:
@@ -301,7 +310,7 @@ def segment_in_region(a, b, outline, holes=(), tol: float = 0.0, samples: int = 
     points = a + np.linspace(0.0, 1.0, samples)[:, None] * (b - a)
     shapes = _shapes(outline, holes)
     on_boundary = shapely.dwithin(shapes.boundary, shapely.points(points), tol)
-    return bool(np.all(on_boundary | shapes.inside(points)))
+    return bool(np.all(on_boundary | shapes.inside(points[:, 0], points[:, 1])))
 
 
 def boundaries_meet(poly_a, poly_b, tol: float) -> bool:
