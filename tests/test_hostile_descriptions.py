@@ -190,3 +190,31 @@ def test_numpy_warnings_do_not_come_before_the_message(tmp_path, capsys, monkeyp
     monkeypatch.setattr(check, "load_mechanism", noisy)
     err = refused(capsys, ["check", "x"], "m.toml: body 'b': rule")
     assert "RuntimeWarning" not in err
+
+
+# ------------------------------------------------------------------------------------------- any drawing scale
+
+SILICON = 'material = { name = "silicon", E = "169 GPa", nu = 0.22, rho = "2329 kg/m^3" }'
+
+
+def _scaled(unit: str) -> str:
+    return (BASE.replace('length_unit = "mm"', f'length_unit = "{unit}"').replace('material = "AISI 1045"', SILICON)
+            .replace('R = "4.7 mm", t = "0.6 mm"', f'R = "4.7 {unit}", t = "0.6 {unit}"')
+            .replace('thickness = "10 mm"', f'thickness = "10 {unit}"'))
+
+
+def test_a_mems_device_drawn_in_um_is_the_mm_part_scaled(tmp_path, capsys):
+    """The geometry checks had an absolute 1 um tolerance, so a 60 um lever had "coinciding" vertices; now the
+    tolerance is 1e-4 of the drawing's size. Every length scaled by 1e-3 scales every frequency by 1e3 (same E, rho:
+    f ~ sqrt(E / rho) / L), exactly for the PRB model and to the FE discretisation error (1e-3: the meshes are
+    geometrically similar but gmsh's node placement is not bit-identical across scales)."""
+    f = {}
+    for unit in ("mm", "um"):
+        path = write(tmp_path, _scaled(unit), f"{unit}.toml")
+        assert main(["analyze", str(path), "--json"]) == 0
+        prb = json.loads(capsys.readouterr().out)["modes"][0]["frequency"]
+        assert main(["fem", str(path), "--modes", "1", "--json"]) == 0
+        fem = json.loads(capsys.readouterr().out)["modes"][0]["frequency"]
+        f[unit] = (prb, fem)
+    assert f["um"][0] == pytest.approx(1e3 * f["mm"][0], rel=1e-9)
+    assert f["um"][1] == pytest.approx(1e3 * f["mm"][1], rel=1e-3)

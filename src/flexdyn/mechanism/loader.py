@@ -381,7 +381,8 @@ def _body(entry: schema.BodyEntry, mat: Material | None, thickness: float) -> Bo
     outline = None if entry.outline is None else geometry.orient_ccw(np.array(entry.outline))
     holes = tuple(np.array(h) for h in entry.holes)
     mass, centroid, inertia = 0.0, np.zeros(2), 0.0
-    drawable = outline is not None and geometry.polygon_problem(outline, validation.LENGTH_TOL) is None
+    drawable = (outline is not None
+                and geometry.polygon_problem(outline, validation.length_tolerance(outline)) is None)
     if drawable and mat is not None:
         try:
             mass, centroid, inertia = geometry.mass_properties(outline, holes, thickness, mat.rho)
@@ -488,7 +489,7 @@ def _build(doc: schema.Document, data: Mapping, source: str, where: str, unit: s
     for hinge in hinges:
         if (hinge.profile is not None and hinge.between is not None and hinge.at is not None
                 and all(by_name[b].outline is not None for b in hinge.between)):
-            order, _ = validation.hinge_end_bodies(hinge, by_name)
+            order, _ = validation.hinge_end_bodies(hinge, by_name, validation.length_tolerance(mech))
             hinge = replace(hinge, between=order)
         ordered.append(hinge)
     return replace(mech, hinges=tuple(ordered)), problems

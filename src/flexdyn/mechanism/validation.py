@@ -11,7 +11,8 @@ returns the problems as sentences; :func:`flexdyn.mechanism.load` raises them as
 - bodies do not overlap; two bodies share no boundary unless both are fixed (in a monolithic part they would
   be one piece: moving bodies are joined only through hinges);
 - each end face of a hinge (the segments at x = -l/2 and x = +l/2 of its local frame, ``height`` long) lies on
-  the boundary of (or inside) one of its two bodies, one end per body, within ``max(1e-6 m, 1e-3 l)``, and
+  the boundary of (or inside) one of its two bodies, one end per body, within ``max(tol, 1e-3 l)`` where
+  ``tol = min(1e-6 m, 1e-4 of the drawing's size)``, and
   ``between`` names them in that order (a file may give either order: the loader orders them);
 - no body covers a hinge between its end faces (neck and notches stay free), hinges do not overlap each other;
 - ports and point masses lie on their body's outline; actuators act on moving bodies;
@@ -37,15 +38,34 @@ import numpy as np
 from . import geometry
 from .model import Body, Hinge, Mechanism
 
-__all__ = ["LENGTH_TOL", "check", "grubler", "hinge_end_bodies", "hinge_tolerance"]
+__all__ = ["LENGTH_TOL", "check", "grubler", "hinge_end_bodies", "hinge_tolerance", "length_tolerance"]
 
-#: Absolute tolerance of the geometry checks, m (vertex coincidence, abutting edges, overlap depth).
+#: Tolerance of the geometry checks (vertex coincidence, abutting edges, overlap depth) for a part drawn at the
+#: centimetre scale and above, m; a smaller drawing gets 1e-4 of its size (:func:`length_tolerance`).
 LENGTH_TOL = 1e-6
 
 
-def hinge_tolerance(length: float) -> float:
-    """Tolerance for a hinge's end faces to touch a body: max(1e-6 m, 1e-3 l)."""
-    return max(LENGTH_TOL, 1e-3 * length)
+def length_tolerance(mech_or_points) -> float:
+    """The geometry tolerance of a drawing: min(1e-6 m, 1e-4 of its extent), so a MEMS device drawn in um is
+    checked as finely, relative to its size, as a part drawn in mm.
+
+    ``mech_or_points`` is a Mechanism or an (n, 2) array of its outline points.
+
+    >>> length_tolerance([[0, 0], [0.1, 0.02]]), length_tolerance([[0, 0], [100e-6, 0]])
+    (1e-06, 1e-08)
+    """
+    if isinstance(mech_or_points, Mechanism):
+        outlines = [b.outline for b in mech_or_points.bodies if b.outline is not None]
+        points = np.vstack(outlines) if outlines else np.zeros((0, 2))
+    else:
+        points = np.asarray(mech_or_points, dtype=float).reshape(-1, 2)
+    extent = float(np.ptp(points, axis=0).max()) if len(points) else 0.0
+    return min(LENGTH_TOL, 1e-4 * extent) if extent > 0 and np.isfinite(extent) else LENGTH_TOL
+
+
+def hinge_tolerance(length: float, base: float = LENGTH_TOL) -> float:
+    """Tolerance for a hinge's end faces to touch a body: max(base, 1e-3 l), base the drawing's tolerance."""
+    return max(base, 1e-3 * length)
 
 
 def grubler(mech: Mechanism) -> int:
@@ -68,14 +88,16 @@ def _region(body: Body):
     return (body.outline, body.holes)
 
 
-def hinge_end_bodies(hinge: Hinge, bodies: dict[str, Body]) -> tuple[tuple[str, str] | None, list[str]]:
+def hinge_end_bodies(hinge: Hinge, bodies: dict[str, Body],
+                     base: float = LENGTH_TOL) -> tuple[tuple[str, str] | None, list[str]]:
     """Which of the hinge's two bodies holds its -l/2 end face and which its +l/2 end face.
 
-    Returns ``((body at -l/2, body at +l/2), [])`` or ``(None, [reasons])``. Needs a profile and two outlines.
+    Returns ``((body at -l/2, body at +l/2), [])`` or ``(None, [reasons])``. Needs a profile and two outlines;
+    ``base`` is the drawing's tolerance (:func:`length_tolerance`).
     """
     profile = hinge.profile
     length, height = float(profile.length), float(profile.height)
-    tol = hinge_tolerance(length)
+    tol = hinge_tolerance(length, base)
     faces = {}
     for sign in (-1, 1):
         ends = geometry.hinge_frame_to_global(
@@ -120,6 +142,7 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
         :func:`~flexdyn.mechanism.load` produces it (a file may give either order).
     """
     problems: list[str] = []
+    tol = length_tolerance(mech)
     for kind, items in (("body", mech.bodies), ("hinge", mech.hinges), ("port", mech.ports),
                         ("sensor", mech.sensors), ("point_mass", mech.point_masses),
                         ("actuator", mech.actuators)):
@@ -150,25 +173,25 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
         if body.outline is None:
             continue
         ok = True
-        reason = geometry.polygon_problem(body.outline, LENGTH_TOL)
+        reason = geometry.polygon_problem(body.outline, tol)
         if reason:
             problems.append(f"{label('body', body.name)}: outline {reason}")
             ok = False
         for k, hole in enumerate(body.holes):
-            reason = geometry.polygon_problem(hole, LENGTH_TOL)
+            reason = geometry.polygon_problem(hole, tol)
             if reason:
                 problems.append(f"{label('body', body.name)}: hole #{k + 1} {reason}")
                 ok = False
-            elif ok and (geometry.boundaries_meet(hole, body.outline, LENGTH_TOL) or not all(
-                    geometry.locate(p, body.outline, (), LENGTH_TOL) == "inside" for p in hole)):
+            elif ok and (geometry.boundaries_meet(hole, body.outline, tol) or not all(
+                    geometry.locate(p, body.outline, (), tol) == "inside" for p in hole)):
                 problems.append(f"{label('body', body.name)}: hole #{k + 1} is not inside the outline "
                                 "(a hole must lie strictly inside it)")
                 ok = False
         for k in range(len(body.holes)):
             for m in range(k + 1, len(body.holes)):
                 a, b = (body.holes[k], ()), (body.holes[m], ())
-                if ok and (geometry.regions_overlap(a, b, LENGTH_TOL)
-                           or geometry.boundaries_meet(a[0], b[0], LENGTH_TOL)):
+                if ok and (geometry.regions_overlap(a, b, tol)
+                           or geometry.boundaries_meet(a[0], b[0], tol)):
                     problems.append(f"{label('body', body.name)}: holes #{k + 1} and #{m + 1} overlap or "
                                     "touch")
                     ok = False
@@ -183,11 +206,11 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
     drawn = [b for b in mech.bodies if b.name in good_outline]
     for i, a in enumerate(drawn):
         for b in drawn[i + 1:]:
-            if geometry.regions_overlap(_region(a), _region(b), LENGTH_TOL):
+            if geometry.regions_overlap(_region(a), _region(b), tol):
                 problems.append(f"{label('body', a.name)}: overlaps {label('body', b.name)}")
                 continue
-            shared = geometry.shared_boundary_length(_region(a), _region(b), LENGTH_TOL)
-            if shared > LENGTH_TOL and not (a.fixed and b.fixed):
+            shared = geometry.shared_boundary_length(_region(a), _region(b), tol)
+            if shared > tol and not (a.fixed and b.fixed):
                 problems.append(
                     f"{label('body', a.name)}: shares {shared / scale:.6g} {unit} of boundary with "
                     f"{label('body', b.name)}; in a monolithic part they would be one piece (join them by a "
@@ -216,11 +239,11 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
         if hinge.profile is None:
             continue
         length, height = float(hinge.profile.length), float(hinge.profile.height)
-        tol = hinge_tolerance(length)
-        rect = geometry.hinge_rectangle(hinge.at, hinge.axis, length, height, shrink=tol)
+        end_tol = hinge_tolerance(length, tol)
+        rect = geometry.hinge_rectangle(hinge.at, hinge.axis, length, height, shrink=end_tol)
         placed.append((hinge, rect))
         if all(b in good_outline for b in hinge.between):
-            order, ends = hinge_end_bodies(hinge, bodies)
+            order, ends = hinge_end_bodies(hinge, bodies, tol)
             if order is not None and ordered and order != tuple(hinge.between):
                 problems.append(f"{name}: between = {tuple(hinge.between)} is not ordered as (body at the "
                                 f"-l/2 end, body at the +l/2 end); it should be {order}")
@@ -235,20 +258,20 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
                     problems.append(
                         f"{name}: its end face at x = {word} (centre {at(centre)}, {height / scale:.6g} "
                         f"{unit} long, across the axis) does not lie on the boundary of body "
-                        f"{hinge.between[0]!r} or {hinge.between[1]!r} (within {tol / scale:.3g} {unit}; "
+                        f"{hinge.between[0]!r} or {hinge.between[1]!r} (within {end_tol / scale:.3g} {unit}; "
                         f"its centre is {gaps}); check at, axis and the outlines")
                 if not ends:
                     problems.append(f"{name}: both end faces lie on the same body; each of "
                                     f"{hinge.between[0]!r} and {hinge.between[1]!r} must hold one end")
         for body in drawn:
-            if geometry.regions_overlap(_region(body), (rect, ()), LENGTH_TOL):
+            if geometry.regions_overlap(_region(body), (rect, ()), tol):
                 problems.append(f"{label('body', body.name)}: covers part of {name} between its end faces "
                                 f"(the hinge spans {length / scale:.6g} x {height / scale:.6g} {unit} around "
                                 f"{at(hinge.at)}; bodies abut a hinge at its end faces and leave its neck "
                                 "and notches free)")
     for i, (h1, r1) in enumerate(placed):
         for h2, r2 in placed[i + 1:]:
-            if geometry.regions_overlap((r1, ()), (r2, ()), LENGTH_TOL):
+            if geometry.regions_overlap((r1, ()), (r2, ()), tol):
                 problems.append(f"{label('hinge', h1.name)}: overlaps {label('hinge', h2.name)}")
 
     # Connectivity through hinges.
@@ -278,7 +301,7 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
                 continue
             body = bodies[item.body]
             if body.name in good_outline and geometry.locate(item.at, body.outline, body.holes,
-                                                             LENGTH_TOL) == "outside":
+                                                             tol) == "outside":
                 problems.append(f"{label(kind, item.name)}: at = {at(item.at)} is not on body {body.name!r} "
                                 "(it must lie inside or on the body's outline)")
     for kind, items in (("sensor", mech.sensors), ("actuator", mech.actuators)):
