@@ -25,6 +25,8 @@ through the same processing.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from scipy.signal import butter, sosfiltfilt, sosfreqz
 from threadpoolctl import threadpool_limits
@@ -455,6 +457,13 @@ def _single_mode(y_raw, dt, method, band, bootstrap, seed, assumptions):
     return [mode], dropped, float(np.std(residual)), white, list(estimate.warnings), estimate.details, duration
 
 
+def _scaled_details(details: dict, scale: float) -> dict:
+    """An estimator's details with its sample values (``peak_values``) back in the record's unit."""
+    if "peak_values" not in details:
+        return details
+    return {**details, "peak_values": tuple(float(v) * scale for v in details["peak_values"])}
+
+
 # --------------------------------------------------------------------------------------------- entry point
 def identify(
     data,
@@ -508,19 +517,33 @@ def identify(
                          min_relative_energy)
 
 
+def _sample_interval(dt) -> float:
+    """``dt`` of raw samples as a float, checked finite and > 0."""
+    if dt is None:
+        raise InputError("identify: raw samples need dt (the sample interval in s)")
+    try:
+        value = float(dt)
+    except (TypeError, ValueError):
+        raise InputError(f"identify: dt = {dt!r} is not a number (the sample interval in s)") from None
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"identify: dt = {value:g} s: the sample interval must be a finite number > 0")
+    return value
+
+
 def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed, min_relative_energy):
     if method not in METHODS:
         raise InputError(f"--method {method!r}: must be one of {', '.join(METHODS)}")
     if modes is not None and modes < 1:
         raise InputError(f"--modes {modes}: must be >= 1")
     if isinstance(data, Record):
-        record = data
-    else:
-        if dt is None:
-            raise InputError("identify: raw samples need dt (the sample interval in s)")
-        from .readers import check_record
+        from .readers import check_sample_interval
 
-        record = check_record(Record(signal=np.asarray(data, dtype=float), dt=float(dt),
+        record = data
+        check_sample_interval(record.dt, record.name)
+    else:
+        from .readers import check_record, numeric_samples
+
+        record = check_record(Record(signal=numeric_samples(data, "identify: the samples"), dt=_sample_interval(dt),
                                      quantity=quantity or "acceleration"))
     try:
         return _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy)
@@ -537,7 +560,8 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
     # peak- and envelope-based estimators need the record cut at the noise floor.
     cut = trim and method_used in SINGLE_MODE and method_used != "half-power"
     prepared = prepare(record, detrend=detrend, trim=cut)
-    y = prepared.segment
+    y = prepared.segment  # of order one (divided by prepared.scale); amplitudes are scaled back below
+    scale = prepared.scale
     dt = prepared.dt
     assumptions = [
         *record.assumptions,
@@ -560,6 +584,7 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
         )
         warnings.extend(more)
         offset = prepared.offset
+        details = _scaled_details(details, scale)
         criterion = "single mode: the strongest spectral peak" + (" in the band" if band_filter else "")
         fit_start, fit_stop = prepared.time_origin, prepared.time_origin + y.size * dt
     else:
@@ -577,7 +602,7 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
             analysed, fit_dt, method_used, band_filter, modes, shift, white_factor, min_relative_energy
         )
         warnings.extend(more)
-        offset = prepared.offset + fit_offset
+        offset = prepared.offset + fit_offset * scale
         fit_start = prepared.time_origin + shift
         fit_stop = fit_start + analysed.size * fit_dt
     if method_used not in SINGLE_MODE and all(not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes_found):
@@ -601,17 +626,18 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
     if record.duration * min(m.frequency for m in modes_found) < 3:
         warnings.append("record shorter than 3 periods of the lowest mode: its estimate is poorly conditioned")
     return IdentificationResult(
-        modes=tuple(modes_found),
+        modes=tuple(replace(m, amplitude=m.amplitude * scale, amplitude_std=m.amplitude_std * scale)
+                    for m in modes_found),
         method=method_used,
-        residual_std=residual_std,
+        residual_std=residual_std * scale,
         assumptions=tuple(assumptions),
         record=record,
-        dropped=tuple(dropped),
+        dropped=tuple(replace(d, amplitude=d.amplitude * scale) for d in dropped),
         warnings=tuple(warnings),
         time_origin=prepared.time_origin,
         quantity=record.quantity,
         offset=offset,
-        noise_std=float(noise_std),
+        noise_std=float(noise_std) * scale,
         fit_start=fit_start,
         fit_stop=fit_stop,
         criterion=criterion,

@@ -30,7 +30,7 @@ from .estimators._common import dominant_frequency
 from .readers import detect_clipping
 from .record import Record
 
-__all__ = ["ForceCheck", "Prepared", "check_force", "find_end", "find_onset", "prepare"]
+__all__ = ["ForceCheck", "Prepared", "check_force", "find_end", "find_onset", "prepare", "signal_scale"]
 
 MIN_DECAY_SAMPLES = 32
 
@@ -47,7 +47,12 @@ class ForceCheck:
 
 @dataclass(frozen=True)
 class Prepared:
-    """The free-decay segment ``signal[onset:end] - offset`` and how it was found."""
+    """The free-decay segment ``(signal[onset:end] - offset) / scale`` and how it was found.
+
+    ``scale`` is the largest power of two not above the largest ``|signal|``: the segment is of order one whatever
+    the record's unit (1e300 or 1e-300 overflow or underflow in squares and spectra otherwise), and dividing by
+    a power of two is exact. ``offset`` and ``noise_rms`` are in the record's unit.
+    """
 
     segment: np.ndarray
     dt: float
@@ -59,6 +64,7 @@ class Prepared:
     force: ForceCheck | None = None
     warnings: tuple[str, ...] = ()
     assumptions: tuple[str, ...] = field(default_factory=tuple)
+    scale: float = 1.0
 
 
 def check_force(force: np.ndarray, dt: float, source: str = "force") -> ForceCheck:
@@ -153,9 +159,18 @@ def find_end(x: np.ndarray, dt: float, frequency: float | None = None) -> tuple[
     return end, floor
 
 
+def signal_scale(x: np.ndarray) -> float:
+    """The largest power of two <= ``max |x|`` (1 for an all-zero or non-finite ``x``); dividing by it is exact."""
+    peak = float(np.max(np.abs(x))) if np.size(x) else 0.0
+    if not (np.isfinite(peak) and peak > 0):
+        return 1.0
+    return float(np.ldexp(1.0, int(np.frexp(peak)[1]) - 1))
+
+
 def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Prepared:
     """Find the free decay in ``record`` and remove offset (and trend); raise for records with no usable decay."""
-    x = np.asarray(record.signal, dtype=float)
+    scale = signal_scale(record.signal)
+    x = np.asarray(record.signal, dtype=float) / scale
     dt = record.dt
     warnings: list[str] = []
     assumptions: list[str] = []
@@ -218,7 +233,7 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Pre
         if end < decay.size:
             assumptions.append(
                 f"useful record ends at t = {(onset + end) * dt + record.t0:.6g} s (windowed RMS below twice the "
-                f"noise floor {floor:.3g})"
+                f"noise floor {floor * scale:.3g})"
             )
     if end < MIN_DECAY_SAMPLES:
         raise InputError(
@@ -232,10 +247,11 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Pre
         dt=dt,
         onset=onset,
         end=onset + end,
-        offset=float(np.mean(trend[onset : onset + end])),
-        noise_rms=noise_rms,
+        offset=float(np.mean(trend[onset : onset + end])) * scale,
+        noise_rms=noise_rms * scale,
         time_origin=record.t0 + onset * dt,
         force=force_check,
         warnings=tuple(warnings),
         assumptions=tuple(assumptions),
+        scale=scale,
     )

@@ -38,9 +38,19 @@ from ..errors import InputError
 from ..units import registry, to_si
 from .record import QUANTITIES, Record
 
-__all__ = ["check_record", "detect_clipping", "numeric_samples", "read_record", "sampling_rate"]
+__all__ = [
+    "FS_RANGE",
+    "check_record",
+    "check_sample_interval",
+    "detect_clipping",
+    "numeric_samples",
+    "read_record",
+    "sampling_rate",
+]
 
 MIN_SAMPLES = 64
+#: sampling rates (Hz) accepted; results are the same to 1e-9 at both ends as at 2 kHz (tests/test_records_hostile)
+FS_RANGE = (1e-6, 1e15)
 
 _TIME_NAMES = {"t", "time", "zeit", "time_s", "seconds"}
 _FORCE_NAMES = ("force", "hammer", "excitation", "load")
@@ -86,6 +96,21 @@ def detect_clipping(x: np.ndarray, full_scale: float | None = None) -> str | Non
     return None
 
 
+def check_sample_interval(dt: float, name: str) -> float:
+    """Raise :class:`InputError` unless ``1/dt`` is a sampling rate within :data:`FS_RANGE`; return ``dt``.
+
+    Outside that range (a sample every 12 days, or a femtosecond apart) a rate is a unit mistake rather than a
+    measurement of a mechanism, and the fit's tolerances are no longer small against the record's time scale.
+    """
+    if not (np.isfinite(dt) and dt > 0):
+        raise InputError(f"{name}: sample interval dt = {float(dt):g} s, must be > 0")
+    lo, hi = FS_RANGE
+    if not lo <= 1.0 / dt <= hi:
+        raise InputError(f"{name}: sampling rate {1.0 / dt:.6g} Hz (dt = {dt:.6g} s) is outside {lo:g} .. {hi:g} "
+                         f"Hz, where identification is verified; check the time unit or --fs")
+    return dt
+
+
 def check_record(record: Record) -> Record:
     """Raise :class:`InputError` for NaN/inf, too few samples, clipping or a bad sample interval."""
     name = record.name
@@ -101,8 +126,7 @@ def check_record(record: Record) -> Record:
         )
     if x.size < MIN_SAMPLES:
         raise InputError(f"{name}: record too short: {x.size} samples, need at least {MIN_SAMPLES}")
-    if not (np.isfinite(record.dt) and record.dt > 0):
-        raise InputError(f"{name}: sample interval dt = {record.dt!r} s, must be > 0")
+    check_sample_interval(record.dt, name)
     if record.quantity not in QUANTITIES:
         raise InputError(f"{name}: quantity {record.quantity!r}, must be one of {', '.join(QUANTITIES)}")
     if np.all(x == x[0]):
