@@ -461,7 +461,7 @@ def _attachments(draw, bodies, body_names, coords, phi):
     """Ports, sensors, actuators and point masses on the moving bodies."""
     n = len(bodies) - 1
     extras: dict = {}
-    port_count = draw(st.integers(0, 3))
+    port_count = draw(st.sampled_from([1, 2, 3, 0]))
     port_names = _unique_names(draw, port_count, "port")
     ports = []
     for name in port_names:
@@ -898,10 +898,13 @@ def descriptions(draw, kind: str | None = None) -> Description:
 
 # --------------------------------------------------------------------------------------------------- records
 def _decay(draw, n: int, fs: float) -> np.ndarray:
-    f = draw(st.floats(0.02, 0.2)) * fs
+    """A free decay of at least ``n`` samples at ``fs``: long enough for 15 cycles (fewer is no record to fit)."""
+    ratio = draw(st.floats(0.02, 0.2))
+    f = ratio * fs
     zeta = draw(st.floats(0.002, 0.05))
+    n = max(n, math.ceil(15 / ratio))
     t = np.arange(n) / fs
-    noise = _amount(draw, 0.01)
+    noise = draw(st.floats(0.0, 0.01))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     x = np.exp(-zeta * 2 * np.pi * f * t) * np.cos(2 * np.pi * f * np.sqrt(1 - zeta**2) * t)
     return x + noise * rng.standard_normal(n)
@@ -911,6 +914,7 @@ def _csv(draw) -> RecordFile:
     fs = float(draw(st.sampled_from([1000, 2048, 25600, 44100])))
     n = draw(st.integers(200, 3000))
     x = _decay(draw, n, fs)
+    n = x.size
     t = np.arange(n) / fs
     delimiter = draw(st.sampled_from([",", ";", "\t", " "]))
     header = draw(st.sampled_from(["time [s]{d}acc [m/s^2]", "t{d}x", "time (s){d}velocity (mm/s)", None,
@@ -919,6 +923,8 @@ def _csv(draw) -> RecordFile:
     columns = [t, x] if header is None or header.count("{d}") == 1 else [t, np.zeros(n), x]
     if header and "force" in header:
         columns[1][:3] = [0.0, 1.0, 0.0]
+    if header and delimiter == " ":
+        header = header.replace(" [", "[").replace(" (", "(")
     rows = "\n".join(delimiter.join(f"{v:.9g}" for v in row) for row in zip(*columns, strict=True))
     text = comments + (header.format(d=delimiter) + "\n" if header else "") + rows + "\n"
     defect = draw(st.sampled_from(["none", "none", "none", "header only", "letters", "ragged", "decimal comma",
@@ -972,8 +978,8 @@ def _csv(draw) -> RecordFile:
 
 def _npy(draw) -> RecordFile:
     fs = 1000.0
-    n = draw(st.integers(100, 3000))
-    x = _decay(draw, n, fs)
+    x = _decay(draw, draw(st.integers(100, 3000)), fs)
+    n = x.size
     t = np.arange(n) / fs
     kind = draw(st.sampled_from(["rows", "rows", "columns", "1d", "3d", "empty", "scalar", "int16", "float32",
                                  "complex", "bool", "object", "structured", "nan", "inf", "corrupt", "2xN random",
@@ -1047,6 +1053,7 @@ def _wav(draw) -> RecordFile:
     rate = draw(st.sampled_from([1000, 8000, 44100, 1, 3]))
     n = draw(st.integers(0, 4000))
     x = _decay(draw, n, float(rate)) if n else np.zeros(0)
+    n = x.size
     dtype = draw(st.sampled_from(["float32", "float64", "int16", "int32", "uint8", "random int16"]))
     channels = draw(st.sampled_from([1, 1, 2]))
     if dtype == "float32":
@@ -1083,8 +1090,7 @@ def _uff(draw) -> RecordFile:
     from flexdyn.identify.writers import write_record
 
     fs = 1000.0
-    n = draw(st.integers(100, 2000))
-    x = _decay(draw, n, fs)
+    x = _decay(draw, draw(st.integers(100, 2000)), fs)
     record = Record(x, 1.0 / fs, quantity=draw(st.sampled_from(["acceleration", "velocity", "displacement"])),
                     unit=draw(st.sampled_from(["", "m/s^2", "g"])))
     with tempfile.TemporaryDirectory() as folder:
@@ -1161,13 +1167,19 @@ class Outcome:
 
 
 def run_command(argv: list[str]) -> Outcome:
-    """Run ``flexdyn.cli.main(argv)`` in this process with standard output and error captured."""
+    """Run ``flexdyn.cli.main(argv)`` in this process with standard output and error captured.
+
+    ``FLEXDYN_DEBUG=1`` is set meanwhile, so an internal error (exit status 1) raises and its traceback is kept.
+    """
     import contextlib
+    import os
     import traceback
 
     from flexdyn.cli import main
 
     out, err = io.StringIO(), io.StringIO()
+    before = os.environ.get("FLEXDYN_DEBUG")
+    os.environ["FLEXDYN_DEBUG"] = "1"
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             code = main(argv)
@@ -1175,6 +1187,11 @@ def run_command(argv: list[str]) -> Outcome:
         if isinstance(error, KeyboardInterrupt):
             raise
         return Outcome(None, out.getvalue(), err.getvalue(), traceback.format_exc())
+    finally:
+        if before is None:
+            os.environ.pop("FLEXDYN_DEBUG")
+        else:
+            os.environ["FLEXDYN_DEBUG"] = before
     return Outcome(code, out.getvalue(), err.getvalue(), None)
 
 

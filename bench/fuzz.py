@@ -1,0 +1,135 @@
+"""Fuzz the command line with generated mechanism descriptions and measurement records (issue 9).
+
+Draws ``--n`` mechanism descriptions (built valid, broken by one rule, broken in the text, at the edge of sense,
+in equal shares) and ``--n`` measurement records from the strategies in ``tests/strategies.py``, runs each
+through the public entry point ``flexdyn.cli.main`` in this process and checks every outcome: exit status 0
+or 2, with 2 exactly one ``flexdyn: error:`` message naming the file and no traceback, valid input accepted and
+broken input refused. Prints the counts of exit statuses per command and expectation, the number of
+tracebacks (must be 0) and of rule violations with the first reproducers, and the elapsed time.
+
+Each description goes through ``check``; ``analyze --json`` and ``simulate`` run on the descriptions that
+``check`` accepted; the FE commands (``fem --modes 1 --elements-across-neck 1``, ``compare`` on the same coarse
+mesh) run on a random sample of the accepted drawn descriptions: ``--fe-fraction`` of them (default 0.005,
+about 1 in 200). Each record goes through ``damping``.
+
+Usage::
+
+    .venv/bin/python bench/fuzz.py --n 2000 [--seed 0] [--fe-fraction 0.005] [--show 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import sys
+import tempfile
+import time
+from collections import Counter
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+import strategies as S
+
+
+def _simulate_argv(path: str, desc) -> list[str]:
+    port = desc.ports[0] if desc.ports else "no-such-port"
+    force = "1 mN m" if desc.lumped else "1 mN"
+    return ["simulate", path, "--excite", f"pulse:{port}:{force}:1 ms", "--samples", "201"]
+
+
+class Tally:
+    """Counts of outcomes per (command, expectation, exit status) and the first reproducers of each failure."""
+
+    def __init__(self, show: int):
+        self.counts: Counter = Counter()
+        self.tracebacks = 0
+        self.violations = 0
+        self.examples: dict[str, str] = {}  # first reproducer of each distinct failure
+        self.show = show
+
+    def add(self, command: str, expect: str, outcome: S.Outcome, name: str, argv: list[str], text: str,
+            why: str) -> None:
+        code = "traceback" if outcome.traceback is not None else outcome.code
+        self.counts[(command, expect, code)] += 1
+        problems = S.outcome_problems(outcome, name, expect)
+        if not problems:
+            return
+        if outcome.traceback is not None:
+            self.tracebacks += 1
+        else:
+            self.violations += 1
+        detail = outcome.traceback.strip().splitlines()[-3:] if outcome.traceback else []
+        key = f"{argv[0]}: " + (" | ".join(detail[-3:-1] + detail[-1:]) if detail else
+                                f"{why}: {problems[0][:80]}")
+        if key not in self.examples and len(self.examples) < self.show:
+            self.examples[key] = (f"--- {' '.join(argv[:1])} ({why}): {'; '.join(problems)}\n"
+                                  + "\n".join(detail) + f"\nargv: {argv}\ninput:\n{text[:2500]}")
+
+
+def _run_description(desc, folder: Path, tally: Tally, rng: random.Random, fe_fraction: float) -> None:
+    path = folder / "mechanism.toml"
+    path.write_text(desc.text, encoding="utf-8", errors="surrogatepass")
+    name = str(path)
+    argv = ["check", name]
+    outcome = S.run_command(argv)
+    tally.add("check", desc.expect, outcome, name, argv, desc.text, desc.why)
+    if outcome.code != 0:
+        return
+    runs = [["analyze", name, "--json"], _simulate_argv(name, desc)]
+    if desc.drawn and rng.random() < fe_fraction:
+        runs += [["fem", name, "--modes", "1", "--elements-across-neck", "1"],
+                 ["compare", name, "--modes", "1", "--elements-across-neck", "1"]]
+    for argv in runs:
+        # a file check accepted must not be refused for its content by the PRB commands: "either" there
+        expect = "either"
+        tally.add(argv[0], expect, S.run_command(argv), name, argv, desc.text, desc.why)
+
+
+def _run_record(record, folder: Path, tally: Tally) -> None:
+    path = folder / record.name
+    path.write_bytes(record.data)
+    argv = ["damping", str(path)]
+    tally.add("damping", record.expect, S.run_command(argv), path.name, argv, repr(record.data[:600]),
+              record.why)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--n", type=int, default=10_000, help="descriptions and records to draw (each)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--fe-fraction", type=float, default=0.005,
+                        help="share of the accepted drawn descriptions also run through fem and compare")
+    parser.add_argument("--show", type=int, default=5, help="reproducers to print")
+    parser.add_argument("--only", choices=["descriptions", "records"], default=None)
+    args = parser.parse_args(argv)
+    import warnings
+
+    warnings.simplefilter("ignore")
+    tally = Tally(args.show)
+    rng = random.Random(args.seed)
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        if args.only != "records":
+            share = [args.n // len(S.KINDS) + (k < args.n % len(S.KINDS)) for k in range(len(S.KINDS))]
+            for k, (kind, count) in enumerate(zip(S.KINDS, share, strict=True)):
+                S.for_each_example(S.descriptions(kind), count, args.seed + k,
+                                   lambda d: _run_description(d, folder, tally, rng, args.fe_fraction))
+        if args.only != "descriptions":
+            S.for_each_example(S.records(), args.n, args.seed,
+                               lambda r: _run_record(r, folder, tally))
+    elapsed = time.perf_counter() - start
+    print(f"{'command':<10} {'expected':<8} {'exit':>9} {'count':>7}")
+    for (command, expect, code), count in sorted(tally.counts.items(), key=lambda kv: tuple(map(str, kv[0]))):
+        print(f"{command:<10} {expect:<8} {code!s:>9} {count:>7}")
+    print(f"tracebacks: {tally.tracebacks} (must be 0); other rule violations: {tally.violations}")
+    print(f"FE commands on a random {args.fe_fraction:.2%} of the accepted drawn descriptions")
+    print(f"elapsed: {elapsed:.1f} s")
+    for example in tally.examples.values():
+        print(example)
+    return 1 if tally.tracebacks or tally.violations else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
