@@ -12,12 +12,12 @@ it was, or complete.
 * Stage. The caller writes into ``.DIR.flexdyn-XXXXXXXX/new``, a work folder beside DIR (one file system, so a
   rename moves it); ``owner.json`` there names the process (pid, start time, host and pid namespace).
 * Publish. A marker ``.flexdyn-output`` listing every file is added, then two renames: DIR (when it exists) to
-  the work folder's ``old``, and ``new`` to DIR; Ctrl-C, SIGTERM and SIGHUP wait until both are done; the old
-  folder is then deleted. Between the two renames (two system calls) DIR is absent, which the rule above allows.
-  Linux's ``renameat2(RENAME_EXCHANGE)`` would close that gap, but it is reachable only through ctypes, Linux
-  only, and refused by some file systems (NFS among them), so it would need this path as a fallback anyway; it is
-  not used. A run killed in the gap leaves the old folder in its work folder, and the next run into DIR puts it
-  back before anything else.
+  the work folder's ``old``, and ``new`` to DIR; the old folder is then deleted. Ctrl-C, SIGTERM and SIGHUP wait
+  while flexdyn makes, moves and deletes these folders: they interrupt only the caller's writing. Between the two
+  renames (two system calls) DIR is absent, which the rule above allows. Linux's ``renameat2(RENAME_EXCHANGE)``
+  would close that gap, but it is reachable only through ctypes, Linux only, and refused by some file systems
+  (NFS among them), so it would need this path as a fallback anyway; it is not used. A run killed in the gap
+  leaves the old folder in its work folder, and the next run into DIR puts it back before anything else.
 * Clean up. Each run removes the work folders that runs now over left in the parent: those of DIR itself (this
   run holds DIR's lock, so their run is over) and those whose process on this host (and pid namespace) is gone.
   Work folders of other hosts are left alone.
@@ -124,17 +124,19 @@ def output_folder(target: str | os.PathLike) -> Iterator[Path]:
     deleted.
     """
     resolved, shown = _check(target, "--out")
+    work = None
     try:
-        _remove_stale(resolved)
-        work = _new_work_folder(resolved, shown)
-        try:
-            yield work / "new"
-            _publish(work, resolved, shown)
-        finally:
-            _put_back(work, resolved)
-            shutil.rmtree(work, ignore_errors=True)
+        with _signals_deferred():  # Ctrl-C interrupts the caller's writing, not the moves of folders around it
+            _remove_stale(resolved)
+            work = _new_work_folder(resolved, shown)
+        yield work / "new"
+        _publish(work, resolved, shown)
     finally:
-        _release(resolved)
+        with _signals_deferred():
+            if work is not None:
+                _put_back(work, resolved)
+                shutil.rmtree(work, ignore_errors=True)
+            _release(resolved)
 
 
 def _check(path: str | os.PathLike, option: str) -> tuple[Path, str]:
