@@ -9,7 +9,7 @@ import typer
 from rich.text import Text
 
 from ..errors import InputError
-from ..outputs import write_json
+from ..outputs import check_target, write_json
 from ._common import console, print_json
 
 __all__ = ["register"]
@@ -169,6 +169,7 @@ def register(app: typer.Typer) -> None:
         from ..identify import synthetic as synth
         from ..identify.writers import write_record
 
+        check_target(out)  # before the work, not after
         before_files, after_files = _split_after(list(files or []))
         band_hz = _parse_band(band)
         if synthetic is not None:
