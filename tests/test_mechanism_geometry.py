@@ -1,5 +1,6 @@
 """Polygon mass properties and layout predicates of flexdyn.mechanism.geometry vs independent results."""
 
+import itertools
 import math
 
 import numpy as np
@@ -228,3 +229,336 @@ def test_rectangles_overlap_and_share_like_intervals(a, b, angle):
     elif dy == 0 and dx > 0:
         shared = dx
     assert geometry.shared_boundary_length((ra, ()), (rb, ()), 1e-6) == pytest.approx(shared, abs=1e-9)
+
+
+# ------------------------------------------------------------------ against brute-force references (shapely)
+#
+# The predicates ask GEOS (shapely) for distances, point in polygon and overlays; the references below are
+# plain Python over every pair of edges. Random polygons have integer vertices in [0, 6]: a distance between
+# two of their edges, or from a vertex or a sample point (coordinates k / 64) to an edge, is 0 or at least
+# 1 / (64 * 6 sqrt 2) > 1e-3, so the tolerances used (1e-9, 1e-6, 0.1 for vertices) never meet a
+# round-off tie, and a positive overlap area is at least 1 / (2 * 72^2) > 1e-5.
+
+
+def ref_point_segment(p, a, b):
+    ab = (b[0] - a[0], b[1] - a[1])
+    length2 = ab[0] ** 2 + ab[1] ** 2
+    s = 0.0 if length2 == 0 else ((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / length2
+    s = min(max(s, 0.0), 1.0)
+    return math.hypot(p[0] - a[0] - s * ab[0], p[1] - a[1] - s * ab[1])
+
+
+def ref_orient(a, b, c):
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def ref_segment_distance(a, b, c, d):
+    """0 if the segments a-b and c-d cross or touch (orientation signs), else the least end-to-segment
+    distance."""
+    o1, o2, o3, o4 = ref_orient(a, b, c), ref_orient(a, b, d), ref_orient(c, d, a), ref_orient(c, d, b)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return 0.0
+    return min(ref_point_segment(c, a, b), ref_point_segment(d, a, b), ref_point_segment(a, c, d),
+               ref_point_segment(b, c, d))
+
+
+def ref_edges(poly):
+    poly = [tuple(map(float, p)) for p in poly]
+    return list(zip(poly, poly[1:] + poly[:1], strict=True))
+
+
+def ref_polygon_problem(poly, tol):
+    """The rules of geometry.polygon_problem, scanning every pair of edges in order."""
+    n = len(poly)
+    if n < 3:
+        return f"has {n} vertices, needs at least 3"
+    edges = ref_edges(poly)
+    lengths = [math.dist(a, b) for a, b in edges]
+    for i, length in enumerate(lengths):
+        if length <= tol:
+            return f"vertices {i + 1} and {(i + 1) % n + 1} coincide"
+    a, b = edges[0]
+    if all(abs(ref_orient(a, b, p)) / lengths[0] <= tol for p in poly):
+        return "has zero area (its vertices are collinear)"
+    for i in range(n):
+        (p, q), (r, s) = edges[i], edges[(i + 1) % n]
+        d0, d1 = (q[0] - p[0], q[1] - p[1]), (s[0] - r[0], s[1] - r[1])
+        if (abs(d0[0] * d1[1] - d0[1] * d1[0]) <= tol * (lengths[i] + lengths[(i + 1) % n]) * 1e-3
+                and d0[0] * d1[0] + d0[1] * d1[1] < 0):
+            return f"folds back on itself at vertex {(i + 1) % n + 1}"
+        for j in range(i + 2, n - (i == 0)):
+            if ref_segment_distance(*edges[i], *edges[j]) <= tol:
+                return f"edges {i + 1} and {j + 1} cross or touch (the outline must be a simple polygon)"
+    area = 0.5 * sum(p[0] * q[1] - q[0] * p[1] for p, q in edges)
+    if abs(area) <= tol * float(np.ptp(np.asarray(poly, dtype=float), axis=0).max()):
+        return "has zero area"
+    return None
+
+
+def ref_boundary_distance(p, rings):
+    return min(ref_point_segment(p, a, b) for ring in rings for a, b in ref_edges(ring))
+
+
+def ref_even_odd(p, ring):
+    inside = False
+    for a, b in ref_edges(ring):
+        if (a[1] > p[1]) != (b[1] > p[1]) and p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]):
+            inside = not inside
+    return inside
+
+
+def ref_locate(p, outline, holes, tol):
+    if ref_boundary_distance(p, [outline, *holes]) <= tol:
+        return "boundary"
+    inside = ref_even_odd(p, outline) and not any(ref_even_odd(p, h) for h in holes)
+    return "inside" if inside else "outside"
+
+
+def ref_clip_area(subject, convex):
+    """Area of a simple polygon clipped by a counter-clockwise convex one (Sutherland-Hodgman)."""
+    out = [tuple(map(float, p)) for p in geometry.orient_ccw(subject)]
+    for a, b in ref_edges(convex):
+        points, out = out, []
+        for p, q in zip(points, points[1:] + points[:1], strict=True):
+            sp, sq = ref_orient(a, b, p), ref_orient(a, b, q)
+            if sp >= 0:
+                out.append(p)
+            if (sp >= 0) != (sq >= 0):
+                t = sp / (sp - sq)
+                out.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+        if not out:
+            return 0.0
+    return 0.5 * sum(p[0] * q[1] - q[0] * p[1] for p, q in ref_edges(out))
+
+
+def ref_shared_length(poly_a, poly_b, tol):
+    """Length of poly_a's boundary lying on poly_b's boundary: each edge of a cut at the projections of b's
+    vertices, each piece tested at its midpoint."""
+    total = 0.0
+    for a, b in ref_edges(poly_a):
+        d = (b[0] - a[0], b[1] - a[1])
+        length2 = d[0] ** 2 + d[1] ** 2
+        cuts = sorted({0.0, 1.0} | {min(max(((v[0] - a[0]) * d[0] + (v[1] - a[1]) * d[1]) / length2, 0.0), 1.0)
+                                    for v in map(tuple, poly_b)})
+        for s0, s1 in itertools.pairwise(cuts):
+            mid = (a[0] + 0.5 * (s0 + s1) * d[0], a[1] + 0.5 * (s0 + s1) * d[1])
+            if ref_boundary_distance(mid, [poly_b]) <= tol:
+                total += (s1 - s0) * math.sqrt(length2)
+    return total
+
+
+grid_point = st.tuples(st.integers(0, 6), st.integers(0, 6))
+any_polygon = st.lists(grid_point, min_size=3, max_size=8)
+
+
+def star(points):
+    """Distinct points sorted by angle about their mean: a polygon that is often simple."""
+    pts = np.unique(np.asarray(points, dtype=float), axis=0)
+    centre = pts.mean(axis=0)
+    return pts[np.argsort(np.arctan2(*(pts - centre).T[::-1]))]
+
+
+simple_polygon = st.lists(grid_point, min_size=3, max_size=7).map(star).filter(
+    lambda p: len(p) >= 3 and ref_polygon_problem(p.tolist(), 0.1) is None)
+
+
+def convex(points):
+    from scipy.spatial import ConvexHull
+
+    pts = np.unique(np.asarray(points, dtype=float), axis=0)
+    return pts[ConvexHull(pts).vertices]   # counter-clockwise in 2-D
+
+
+convex_polygon = st.lists(grid_point, min_size=3, max_size=8).filter(
+    lambda p: abs(geometry.signed_area(np.unique(np.asarray(p, dtype=float), axis=0)[:3])) > 0
+    or np.linalg.matrix_rank(np.asarray(p, dtype=float) - p[0]) == 2).map(convex)
+
+
+@settings(max_examples=300, deadline=None)
+@given(any_polygon, st.sampled_from([1e-9, 0.1]))
+def test_polygon_problem_equals_pairwise_scan(poly, tol):
+    assert geometry.polygon_problem(poly, tol) == ref_polygon_problem(poly, tol)
+
+
+@settings(max_examples=150, deadline=None)
+@given(any_polygon, any_polygon, st.sampled_from([1e-9, 0.1]))
+def test_boundaries_meet_equals_pairwise_scan(a, b, tol):
+    expected = any(ref_segment_distance(*e, *f) <= tol for e in ref_edges(a) for f in ref_edges(b))
+    assert geometry.boundaries_meet(a, b, tol) is expected
+
+
+@settings(max_examples=100, deadline=None)
+@given(simple_polygon, st.lists(simple_polygon, max_size=2),
+       st.lists(st.tuples(st.integers(-2, 14), st.integers(-2, 14)), min_size=1, max_size=10))
+def test_locate_equals_even_odd_and_distances(poly, holes, halves):
+    """Points on a half-integer grid against any outline and holes (inside: in the outline, in no hole)."""
+    for point in (np.asarray(halves, dtype=float) / 2):
+        assert geometry.locate(point, poly, holes, tol=1e-9) == ref_locate(point, poly, holes, 1e-9)
+        assert geometry.distance_to_boundary(point, poly, holes) == pytest.approx(
+            ref_boundary_distance(point, [poly, *holes]), rel=1e-12, abs=1e-15)
+
+
+@settings(max_examples=100, deadline=None)
+@given(simple_polygon, grid_point, grid_point)
+def test_segment_in_region_equals_sampled_reference(poly, a, b):
+    samples = np.asarray(a, dtype=float) + np.linspace(0, 1, 65)[:, None] * (np.subtract(b, a))
+    expected = all(ref_locate(p, poly, [], 1e-9) != "outside" for p in samples)
+    assert geometry.segment_in_region(a, b, poly, tol=1e-9) is expected
+
+
+@settings(max_examples=150, deadline=None)
+@given(simple_polygon, convex_polygon)
+def test_overlap_and_shared_boundary_equal_clipping(a, b):
+    """Overlap iff the Sutherland-Hodgman intersection has area; shared boundary by cutting and probing."""
+    overlap = ref_clip_area(a, b) > 1e-9
+    assert geometry.regions_overlap((a, ()), (b, ()), 1e-6) is overlap
+    assert geometry.regions_overlap((b, ()), (a, ()), 1e-6) is overlap
+    if not overlap:
+        shared = ref_shared_length(a, b, 1e-9)
+        assert geometry.shared_boundary_length((a, ()), (b, ()), 1e-6) == pytest.approx(shared, abs=1e-9)
+        assert geometry.shared_boundary_length((b, ()), (a, ()), 1e-6) == pytest.approx(shared, abs=1e-9)
+
+
+def mm(p):
+    return f"[{p[0]:.6g}, {p[1]:.6g}] mm"
+
+
+@pytest.mark.parametrize("poly, message", [
+    # bow tie: the two diagonals cross at the centre
+    ([[0, 0], [2, 2], [2, 0], [0, 2]], "edges 1 and 3 cross or touch at [1, 1] mm"),
+    # far from the origin: the place is given in the caller's coordinates
+    ([[1000, 500], [1002, 502], [1002, 500], [1000, 502]], "edges 1 and 3 cross or touch at [1001, 501] mm"),
+    # figure eight: vertices 3 and 6 coincide, edges 2 and 5 touch there
+    ([[0, 0], [2, 0], [1, 1], [2, 2], [0, 2], [1, 1]], "edges 2 and 5 cross or touch at [1, 1] mm"),
+    # a vertex on an edge
+    ([[0, 0], [4, 0], [4, 3], [2, 0], [0, 3]], "edges 1 and 3 cross or touch at [2, 0] mm"),
+    # collinear overlapping edges: edge 5 runs back along edge 1 (edge 4 already touches it at [2, 0])
+    ([[0, 0], [4, 0], [4, 2], [2, 2], [2, 0], [1, 0], [1, 3], [0, 3]], "edges 1 and 4 cross or touch at [2, 0] mm"),
+    # folds back at vertex 3 before any crossing
+    ([[0, 0], [2, 0], [1, 0], [1, 1]], "folds back on itself at vertex 2 ([2, 0] mm)"),
+    ([[0, 0], [1, 0], [1, 0], [0, 1]], "vertices 2 and 3 coincide at [1, 0] mm"),
+])
+def test_polygon_problem_says_where(poly, message):
+    assert geometry.polygon_problem(poly, 1e-9, point_format=mm).startswith(message)
+    assert geometry.polygon_problem(poly, 1e-9) == ref_polygon_problem(poly, 1e-9)
+
+
+def test_near_touching_vertex_uses_the_tolerance():
+    """A vertex 5e-7 from a non-neighbouring edge touches it within 1e-6, not within 1e-7; 2e-6 away it is
+    clear of both."""
+    near = [[0, 0], [4, 0], [4, 3], [2, 5e-7], [0, 3]]
+    assert "edges 1 and 3 cross or touch" in geometry.polygon_problem(near, 1e-6)
+    assert geometry.polygon_problem(near, 1e-7) is None
+    assert geometry.polygon_problem([[0, 0], [4, 0], [4, 3], [2, 2e-6], [0, 3]], 1e-6) is None
+
+
+@pytest.mark.parametrize("poly, tol, words", [
+    ([[0, 0], [1, 0], [0.5, 1e-10]], 1e-9, "has zero area (its vertices are collinear)"),
+    ([[0, 0], [1, 0], [2, 1.5e-9]], 1e-9, "has zero area"),       # off the line by more than tol, no area
+    ([[0, 0], [1, 0], [0.5, 1e-8]], 1e-9, None),                   # a sliver, but a polygon
+    ([[0, 0], [1, 0], [1, 3e-9], [0.5, 1.5e-9], [0, 3e-9]], 1e-9, None),
+    ([[0, 0], [1, 0], [1, 3e-9], [0.5, 0.5e-9], [0, 3e-9]], 1e-9, "edges 1 and 3 cross or touch"),  # vertex 4
+])
+def test_slivers(poly, tol, words):
+    problem = geometry.polygon_problem(poly, tol)
+    assert problem == ref_polygon_problem(poly, tol)
+    assert (problem is None) if words is None else words in problem
+
+
+@pytest.mark.parametrize("depth, overlap", [(0.5e-6, False), (0.9e-6, False), (1.1e-6, True), (3e-6, True)])
+def test_sliver_overlap_depth(depth, overlap):
+    """A strip of common area `depth` wide overlaps by more than tol = 1e-6 iff it is more than 1e-6 wide."""
+    a = (rectangle(0, 0, 1, 1), ())
+    b = (rectangle(1 - depth, 0.3, 1, 0.4), ())
+    assert geometry.regions_overlap(a, b, 1e-6) is overlap
+
+
+def test_shared_boundary_of_one_edge_against_many():
+    """One long edge against a 1000-edge polyline along it: their common length is exact."""
+    n = 1000
+    x = np.linspace(1.0, 3.0, n)
+    comb = np.vstack([np.column_stack([x, np.zeros(n)]), [[3.0, -1.0], [1.0, -1.0]]])[::-1]
+    assert geometry.regions_overlap((rectangle(0, 0, 4, 1), ()), (comb, ()), 1e-9) is False
+    assert geometry.shared_boundary_length((rectangle(0, 0, 4, 1), ()), (comb, ()), 1e-9) == pytest.approx(
+        2.0, rel=1e-12)
+    assert geometry.boundaries_meet(rectangle(0, 0, 4, 1), comb, 1e-9)
+
+
+def test_kept_geometry_follows_changes_in_place():
+    """Large regions' geometries are kept between calls; changing the array in place must not give stale
+    answers."""
+    outline = regular_polygon(500, 1.0)
+    assert geometry.locate([1.5, 0.0], outline) == "outside"
+    outline *= 2.0
+    assert geometry.locate([1.5, 0.0], outline) == "inside"
+    outline[:] = regular_polygon(500, 1.0, centre=(10.0, 0.0))
+    assert geometry.locate([1.5, 0.0], outline) == "outside"
+    assert geometry.locate([10.0, 0.0], outline) == "inside"
+
+
+def test_large_annulus_mass_properties_exact():
+    """10^4-gon minus a 10^4-gon hole: the exact n-gon closed forms to round-off (sums of 2 10^4 terms)."""
+    n = 10_000
+    props = geometry.section_properties(regular_polygon(n, 5.0), [regular_polygon(n, 3.0, phase=0.1)])
+    assert props.area == pytest.approx(ngon_closed_form(n, 5.0)[0] - ngon_closed_form(n, 3.0)[0], rel=1e-11)
+    assert props.polar_moment == pytest.approx(ngon_closed_form(n, 5.0)[1] - ngon_closed_form(n, 3.0)[1],
+                                               rel=1e-11)
+
+
+def big_mechanism(n):
+    """A ground block with an n-vertex wavy back edge and an n-segment circular hole, and a plain lever."""
+    t = np.linspace(0.0, 1.0, n - 2)[1:-1]
+    back = np.column_stack([-24.7 + 0.5 * np.sin(40 * np.pi * t), 15 - 30 * t])
+    ground = np.vstack([[[-24.7, -15], [-4.7, -15], [-4.7, 15], [-24.7, 15]], back]).round(9)
+    points = ", ".join(f"[{float(x)!r}, {float(y)!r}]" for x, y in ground)
+    text = f"""name = "big"
+length_unit = "mm"
+material = "AISI 1045"
+[plate]
+thickness = "10 mm"
+[[body]]
+name = "ground"
+fixed = true
+outline = [{points}]
+holes = [{{ center = [-15, 0], radius = 3, segments = {n} }}]
+[[body]]
+name = "lever"
+outline = [[4.7, -5], [64.7, -5], [64.7, 5], [4.7, 5]]
+[[hinge]]
+name = "H1"
+between = ["ground", "lever"]
+at = [0, 0]
+profile = {{ type = "circular", R = "4.7 mm", t = "0.6 mm" }}
+[[port]]
+name = "tip"
+body = "lever"
+at = [64.7, 0]
+direction = [0, 1]
+"""
+    return text, ground
+
+
+def test_ten_thousand_vertices_check_fast(tmp_path, capsys):
+    """`flexdyn check` of a 10^4-vertex outline with a 10^4-segment hole: valid, the ground's mass is the
+    area by GEOS (an independent shoelace) minus the hole's (an n-gon of the circle's area), and it takes far less than
+    the pairwise tests did (minutes). 10 s is a generous bound for a loaded machine; bench/geometry.py
+    prints the time."""
+    import time
+
+    from shapely import Polygon
+
+    from flexdyn.cli import main
+    from flexdyn.mechanism import load
+
+    n = 10_000
+    text, ground = big_mechanism(n)
+    path = tmp_path / "big.toml"
+    path.write_text(text)
+    start = time.perf_counter()
+    assert main(["check", str(path)]) == 0
+    elapsed = time.perf_counter() - start
+    assert "valid" in capsys.readouterr().out
+    assert elapsed < 10.0
+    mech = load(path)
+    area = Polygon(ground * 1e-3).area - np.pi * 3e-3**2
+    assert mech.body("ground").mass == pytest.approx(7850 * 0.01 * area, rel=1e-9)

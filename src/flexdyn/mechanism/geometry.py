@@ -192,9 +192,12 @@ class _Shapes:
         self.rings = rings
 
     @functools.cached_property
-    def boundary(self) -> shapely.MultiLineString:
-        """Every ring as one prepared MultiLineString (distances to the boundary)."""
-        geom = shapely.MultiLineString([np.concatenate([r, r[:1]]) for r in self.rings])
+    def boundary(self) -> shapely.Geometry:
+        """Every ring as one prepared geometry (distances to the boundary); a ring of one point is a point."""
+        parts = [shapely.Point(r[0]) if np.all(r == r[0]) else shapely.LineString(np.concatenate([r, r[:1]]))
+                 for r in self.rings]
+        geom = (shapely.MultiLineString(parts) if all(isinstance(g, shapely.LineString) for g in parts)
+                else shapely.GeometryCollection(parts))
         shapely.prepare(geom)
         return geom
 
@@ -415,7 +418,7 @@ def regions_overlap(region_a, region_b, tol: float) -> bool:
     >>> regions_overlap(unit, unit, 1e-9)
     True
     """
-    if not _boxes_meet(region_a[0], region_b[0], -tol):
+    if not _boxes_meet(region_a[0], region_b[0], -tol / 2):
         return False
     a, b = _shapes(*region_a).region, _shapes(*region_b).region
     if not shapely.intersects(a, b):
