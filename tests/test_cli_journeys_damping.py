@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _realdata import shared_data
 
 from flexdyn.cli import main
 
@@ -100,25 +101,27 @@ def test_repeated_time_is_reported_as_a_plain_number(tmp_path, capsys):
 
 
 def test_text_output_states_the_assumptions(tmp_path, capsys):
+    import json
+
     t, x = _decay()
     path = _csv(tmp_path / "bare.csv", t, x, header=None)  # no header: quantity and time are guessed
     assert main(["damping", str(path)]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "taken as acceleration" in text and "taken as time" in text
-    # the answer itself: f_d and zeta of the synthetic truth (1 % noise: CRLB about 2e-5 on zeta)
-    assert "0.0099" in text or "0.0100" in text
+    # the answer itself, printed as the table shows it: zeta of the synthetic truth within 5 std (1 % noise: CRLB
+    # about 2e-5 on zeta)
+    assert main(["damping", str(path), "--json"]) == 0
+    mode = json.loads(capsys.readouterr().out)["records"][0]["modes"][0]
+    assert abs(mode["damping_ratio"] - ZETA) < 5 * mode["damping_ratio_std"]
+    assert f"{mode['damping_ratio']:.5g}" in text
 
 
 def test_single_mode_estimate_not_above_zero_is_flagged():
     """The paper's single-period log decrement on the real impact 1 (851.6 Hz band) reads two peaks that grow:
     zeta < 0. Reporting that without a word would be a silent wrong answer; the result must warn."""
-    from pathlib import Path
-
     from flexdyn.identify import identify, read_record
 
-    data = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "pyfrf-impacts" / "measurements_1.npy"
-    if not data.is_file():
-        pytest.skip("shared pyFRF data not present")
+    data = shared_data("pyfrf-impacts/measurements_1.npy")
     result = identify(read_record(data), method="logdec-paper", band=(830, 870))
     mode = result.modes[0]
     assert mode.damping_ratio < 2 * mode.damping_ratio_std  # the case this test is about
@@ -129,17 +132,22 @@ def test_single_mode_estimate_not_above_zero_is_flagged():
     assert not any("not distinguishable from zero" in w for w in good.warnings)
 
 
-def test_narrow_band_failure_says_what_the_band_cost(capsys):
-    """The pencil in a 40 Hz band around the real 851.6 Hz mode (1 s record, filter transient 0.2 s at each end)
-    finds no significant mode. The refusal is right, but the user must learn the band ate 40 % of the record."""
-    from pathlib import Path
+@pytest.mark.parametrize("method", ["pencil", "nls"])
+def test_narrow_band_failure_says_what_the_band_cost(tmp_path, capsys, method):
+    """A 20 Hz band around an undamped tone (zeta = 1e-7, far below what 2 s at 1 % noise resolve: std about
+    1e-5): the filter transient (0.4 s at each end) leaves out 0.8 s of the 2 s record. Whichever refusal the
+    estimator reaches (no decay distinguishable from zero, or no decaying candidate), the user must learn what the
+    band cost."""
+    from flexdyn.identify import synthetic
+    from flexdyn.identify.writers import write_record
 
-    data = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "pyfrf-impacts" / "measurements_1.npy"
-    if not data.is_file():
-        pytest.skip("shared pyFRF data not present")
-    message = _error(capsys, [str(data), "--band", "830:870", "--method", "pencil"])
-    assert "measurements_1.npy" in message and "no decay" in message
-    assert "--band" in message and "0.4 s of the 1 s record" in message
+    record = synthetic.free_decay(40.0, 1e-7, 1.0, fs=2000.0, duration=2.0, noise=0.01, seed=0, force=True,
+                                  pre_trigger=0.05)
+    path = write_record(record, tmp_path / "tone.npy")
+    message = _error(capsys, [str(path), "--band", "30:50", "--method", method])
+    assert "tone.npy" in message and ("no decay" in message or "no significant decaying mode" in message)
+    assert "--band" in message and "0.8 s of the 2 s record" in message
+    assert len(message) < 500
 
 
 def test_decimal_comma_csv_gets_a_hint(tmp_path, capsys):
@@ -159,16 +167,32 @@ def test_band_without_hi_says_hi_is_missing(tmp_path, capsys):
 
 
 def test_no_mode_message_stays_one_readable_line(tmp_path, capsys):
-    """A force pulse analysed as the response (--channel 0) has dozens of over-damped candidates; the message
-    lists a few and counts the rest instead of running on for kilobytes."""
+    """A force pulse analysed as the response (--channel 0) has only over-damped candidates (how many depends on
+    the machine's round-off in the pencil: 3 on one, dozens on another); the refusal is one line that names the
+    record and stays short, however many there are."""
     t = np.arange(4000) / FS
     pulse = 10 * np.exp(-(((t - 0.01) / 0.0005) ** 2))
     _, x = _decay()
     path = tmp_path / "pulse.npy"
     np.save(path, np.vstack([pulse, x]))
-    message = _error(capsys, [str(path), "--fs", str(FS), "--channel", "0"])
-    assert "pulse.npy[0]" in message and "no decaying mode" in message
-    assert len(message) < 600 and "more" in message
+    assert main(["damping", str(path), "--fs", str(FS), "--channel", "0"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert "pulse.npy[0]" in err and "no decaying mode" in err
+    assert len(err) < 600
+
+
+@pytest.mark.parametrize("count", [0, 1, 4, 5, 60])
+def test_a_refusal_lists_a_few_candidates_and_counts_the_rest(count):
+    """The listing in a refusal, on its own: at most 4 reasons, then how many more; never empty."""
+    from flexdyn.identify.core import refusal_reasons
+    from flexdyn.identify.results import DroppedMode
+
+    dropped = [DroppedMode(100.0 + k, 0.5, 1.0, "damping ratio above 0.3") for k in range(count)]
+    text = refusal_reasons(dropped)
+    assert text.count("Hz:") == min(count, 4)
+    assert (f"and {count - 4} more candidates" in text) == (count > 4)
+    assert text == "none above the noise" if count == 0 else text.startswith("100 Hz: damping ratio above 0.3")
 
 
 def test_late_impact_after_a_quiet_pre_trigger_is_still_a_decay(tmp_path, capsys):

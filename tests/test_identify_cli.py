@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
+from _realdata import shared_data
 
 from flexdyn.cli import main
-
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "pyfrf-impacts"
 
 
 def _json(capsys):
@@ -59,15 +57,13 @@ def test_methods_and_options(capsys):
     ],
 )
 def test_bad_options_exit_2(args, message, capsys):
-    assert main(["damping", "--synthetic", "before", *args]) == 2 if args != ["--after"] else True
-    if args == ["--after"]:
-        assert main(["damping", "x.csv", "--after"]) == 2
+    command = ["damping", "x.csv", "--after"] if args == ["--after"] else ["damping", "--synthetic", "before", *args]
+    assert main(command) == 2
     assert message in capsys.readouterr().err
 
 
-@pytest.mark.skipif(not DATA.is_dir(), reason="real data not found")
 def test_real_records_table_and_summary(capsys):
-    files = [str(DATA / f"measurements_{k}.npy") for k in (1, 2)]
+    files = [str(shared_data(f"pyfrf-impacts/measurements_{k}.npy")) for k in (1, 2)]
     assert main(["damping", *files, "--band", "780:960", "--json"]) == 0
     data = _json(capsys)
     assert len(data["records"]) == 2

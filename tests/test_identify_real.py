@@ -7,22 +7,25 @@ repeat-to-repeat scatter is reported (and, as usual for real tests, exceeds the 
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from _realdata import shared_data
 
 from flexdyn.identify import identify, read_record, summarize
 
-DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "pyfrf-impacts"
-FILES = sorted(DATA.glob("measurements_*.npy"))
-pytestmark = pytest.mark.skipif(len(FILES) != 5, reason=f"real data not found in {DATA}")
 BAND = (700.0, 1000.0)
 
 
 @pytest.fixture(scope="module")
-def results():
-    return [identify(read_record(path), band=BAND) for path in FILES]
+def files():
+    found = sorted(shared_data("pyfrf-impacts").glob("measurements_*.npy"))
+    assert len(found) == 5, f"the pyFRF folder holds {len(found)} of its 5 impacts"
+    return found
+
+
+@pytest.fixture(scope="module")
+def results(files):
+    return [identify(read_record(path), band=BAND) for path in files]
 
 
 def _near(result, frequency, tolerance):
@@ -30,17 +33,17 @@ def _near(result, frequency, tolerance):
     return min(modes, key=lambda m: abs(m.frequency - frequency)) if modes else None
 
 
-def test_reader_finds_time_force_and_response():
-    record = read_record(FILES[0])
+def test_reader_finds_time_force_and_response(files):
+    record = read_record(files[0])
     assert record.fs == pytest.approx(25600.0, rel=1e-9)
     assert record.force is not None and record.channel == "2"
 
 
-def test_estimators_agree_on_a_well_separated_mode(results):
+def test_estimators_agree_on_a_well_separated_mode(files, results):
     # 851.6 Hz lies 28 Hz from its neighbours, 20 half-power bandwidths: single-mode estimators can isolate it.
     reference = _near(results[0], 851.6, 1.0)
     assert reference is not None
-    record = read_record(FILES[0])
+    record = read_record(files[0])
     narrow = (835.0, 870.0)
     values = {m: _near(identify(record, method=m, band=narrow, bootstrap=10), 851.6, 1.0) for m in
               ("logdec", "logdec-regression", "hilbert", "half-power")}

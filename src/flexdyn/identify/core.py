@@ -50,7 +50,7 @@ from .preprocess import prepare
 from .record import Record
 from .results import DroppedMode, IdentificationResult, IdentifiedMode
 
-__all__ = ["METHODS", "identify"]
+__all__ = ["METHODS", "identify", "refusal_reasons"]
 
 METHODS = ("auto", "nls", "pencil", "logdec", "logdec-paper", "logdec-regression", "hilbert", "half-power")
 SINGLE_MODE = ("logdec", "logdec-paper", "logdec-regression", "hilbert", "half-power")
@@ -102,6 +102,23 @@ class _Band:
 
 
 # --------------------------------------------------------------------------------------------- helpers
+def refusal_reasons(dropped, shown: int = 4) -> str:
+    """Why the candidates were rejected, for a one-line refusal: the first ``shown``, then how many more.
+
+    A handful explains the refusal; the dozens of over-damped candidates of a pulse or of noise would bury it.
+    """
+    text = "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped[:shown]) or "none above the noise"
+    if len(dropped) > shown:
+        text += f"; and {len(dropped) - shown} more candidates"
+    return text
+
+
+def _band_hint(band, dt: float, duration: float) -> str:
+    """What a band-pass cost the record, appended to a refusal in a band."""
+    return (f"; the band's filter transient leaves out {2 * band.skip * dt:.3g} s of the {duration:.3g} s record: "
+            f"try a wider --band")
+
+
 def _energy(amplitude, sigma, duration):
     # sum of squares of A exp(-sigma t) cos(...) over the record, per unit dt
     sigma = np.maximum(sigma, 1e-12)
@@ -252,12 +269,8 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
     criterion = pencil.criterion
     keep, nuisance, dropped = _screen(pencil.sigma, pencil.omega, pencil.amplitude, duration, dt, band)
     if not keep:
-        shown = 4  # a handful explains the refusal; dozens of over-damped candidates would bury it
-        reasons = "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped[:shown]) or "none above the noise"
-        if len(dropped) > shown:
-            reasons += f"; and {len(dropped) - shown} more candidates"
-        raise InputError(f"no decaying mode found in the record ({'band ' + str(band.band) if band else 'full band'}"
-                         f"): {reasons}")
+        where = f"band {band.band[0]:g}-{band.band[1]:g} Hz" if band else "full band"
+        raise InputError(f"no decaying mode found in the record ({where}): {refusal_reasons(dropped)}")
     energy = _energy(np.abs(pencil.amplitude), pencil.sigma, duration)
     if n_modes is not None and len(keep) > n_modes:
         keep = sorted(keep, key=lambda k: -energy[k])
@@ -319,8 +332,7 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
             mask[remove] = False
             sigma, omega, is_nuisance = sigma[mask], omega[mask], is_nuisance[mask]
             if not np.any(~is_nuisance):
-                raise InputError("no significant decaying mode in the record: " +
-                                 "; ".join(f"{d.frequency:.4g} Hz: {d.reason}" for d in dropped))
+                raise InputError(f"no significant decaying mode in the record: {refusal_reasons(dropped)}")
         else:
             fit = varpro_fit(y, dt, sigma, omega, offset=True)
             sigma, omega = fit.sigma, fit.omega
@@ -598,20 +610,23 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
                 assumptions.append(f"band-passed decay decimated by {band_filter.stride} for the fit")
         else:
             analysed, shift, white_factor = y, 0.0, 1.0
-        modes_found, dropped, residual_std, noise_std, fit_offset, criterion, more, details = _multi_mode(
-            analysed, fit_dt, method_used, band_filter, modes, shift, white_factor, min_relative_energy
-        )
+        try:
+            modes_found, dropped, residual_std, noise_std, fit_offset, criterion, more, details = _multi_mode(
+                analysed, fit_dt, method_used, band_filter, modes, shift, white_factor, min_relative_energy
+            )
+        except InputError as error:
+            if band_filter is None:
+                raise
+            raise InputError(f"{error}{_band_hint(band_filter, dt, record.duration)}") from None
         warnings.extend(more)
         offset = prepared.offset + fit_offset * scale
         fit_start = prepared.time_origin + shift
         fit_stop = fit_start + analysed.size * fit_dt
     if method_used not in SINGLE_MODE and all(not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes_found):
         listing = ", ".join(f"{m.frequency:.4g} Hz zeta {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g}"
-                            for m in modes_found)
-        hint = ""
-        if band_filter is not None:
-            hint = (f"; the band's filter transient leaves out {2 * band_filter.skip * dt:.3g} s of the "
-                    f"{record.duration:.3g} s record: try a wider --band")
+                            for m in modes_found[:4])
+        listing += f", and {len(modes_found) - 4} more" if len(modes_found) > 4 else ""
+        hint = "" if band_filter is None else _band_hint(band_filter, dt, record.duration)
         raise InputError(f"{record.name}: no decay: the damping is not distinguishable from zero ({listing}){hint}")
     if method_used in SINGLE_MODE:
         for m in modes_found:
