@@ -86,3 +86,12 @@ def test_scatter_across_the_five_impacts_is_reported(results):
         assert s.damping_ratio_ci[0] < s.damping_ratio < s.damping_ratio_ci[1]
         # and far above what white noise alone would allow
         assert s.scatter_over_bound > 1.0
+
+
+@pytest.mark.parametrize(("ci", "outcome"), [("true", pytest.fail.Exception), ("", pytest.skip.Exception)])
+def test_absent_shared_data_skips_locally_and_fails_under_ci(monkeypatch, ci, outcome):
+    """The one rule for real data (tests/_realdata.py): a developer without it skips, the CI run (which always has
+    it) fails rather than skipping a check silently."""
+    monkeypatch.setenv("CI", ci)
+    with pytest.raises(outcome, match="no-such-data"):
+        shared_data("no-such-data")

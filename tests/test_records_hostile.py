@@ -39,11 +39,20 @@ class Hostile:
     def valid(self) -> bool:
         return self.message is None
 
-    @property
-    def api_options(self) -> dict:
-        """The CLI options as read_record keywords."""
-        keys = {"--fs": "fs", "--channel": "channel", "--quantity": "quantity"}
-        return {keys[k]: v for k, v in zip(self.options[::2], self.options[1::2], strict=True)}
+    def api(self):
+        """The same through the API: ``identify(read_record(path, ...), ...)``, or ``None`` for a case of the
+        command line's own option parsing (``--band LO:HI``, ``--modes two``)."""
+        reading, fitting = {}, {}
+        for key, value in zip(self.options[::2], self.options[1::2], strict=True):
+            if key in ("--fs", "--channel", "--quantity"):
+                reading[key[2:]] = value
+            elif key == "--method":
+                fitting["method"] = value
+            elif key == "--modes" and value.lstrip("-").isdigit():
+                fitting["modes"] = int(value)
+            else:
+                return None
+        return lambda: identify(read_record(self.path, **reading), **fitting)
 
 
 def _decay(n=4000, noise=0.01, seed=0):
@@ -68,21 +77,24 @@ def _wav(path, samples, rate=int(FS), channels=1, bits=16, fmt_tag=1, block_alig
     return path
 
 
-def _uff(path, func_type=1, data=None, x=None, **extra):
+def _add_uff_set(path, data, x, name="acc", spec=12, binary=0, func_type=1, node=1):
+    """Append one type 58 set to ``path`` (pyuff's writer, every key it requires given)."""
     import pyuff
 
+    pyuff.UFF(str(path)).write_sets(pyuff.prepare_58(
+        binary=binary, func_type=func_type, rsp_node=node, rsp_dir=1, ref_node=1, ref_dir=1, data=data, x=x,
+        id1=name, ordinate_spec_data_type=spec, ordinate_axis_units_lab="m/s^2" if spec == 12 else "NONE",
+        abscissa_spec_data_type=17, abscissa_axis_units_lab="s", orddenom_spec_data_type=0, z_axis_spec_data_type=0,
+    ), "add")
+    return path
+
+
+def _uff(path, func_type=1, data=None):
     t, decay = _decay()
     data = decay if data is None else data
-    dataset = pyuff.prepare_58(
-        binary=0, func_type=func_type, rsp_node=1, rsp_dir=1, ref_node=1, ref_dir=1, data=data,
-        x=t[: len(data)] if x is None else x, id1="acc", ordinate_spec_data_type=12,
-        ordinate_axis_units_lab="m/s^2", abscissa_spec_data_type=17, abscissa_axis_units_lab="s",
-        orddenom_spec_data_type=0, z_axis_spec_data_type=0, **extra,
-    )
     if path.exists():
         path.unlink()
-    pyuff.UFF(str(path)).write_sets(dataset, "add")
-    return path
+    return _add_uff_set(path, data, t[: len(data)], func_type=func_type)
 
 
 def _csv_cases(folder: Path) -> list[Hostile]:
@@ -261,6 +273,72 @@ def _wav_cases(folder: Path) -> list[Hostile]:
     return cases
 
 
+def _signal_cases(folder: Path) -> list[Hostile]:
+    """Readable files whose samples are odd: not a decay, barely a record, odd channels, odd options."""
+    t, x = _decay()
+    rng = np.random.default_rng(7)
+    header = "time [s],acc [m/s^2]\n"
+    spike = np.zeros_like(t)
+    spike[100] = 1.0
+    cases = []
+
+    def csv(name, columns, head=header, options=(), message=()):
+        path = folder / f"{name}.csv"
+        path.write_text(head + _rows(*columns))
+        cases.append(Hostile(name, path, tuple(options), message))
+
+    csv("single_spike", (t, spike), message=("no",))
+    csv("ramp", (t, t), message=("no",))
+    csv("square_wave", (t, np.sign(np.sin(2 * np.pi * 40 * t))), message=("clipped",))
+    csv("overdamped", (t, np.exp(-50 * t) + 1e-3 * rng.standard_normal(t.size)), message=("no",))
+    csv("random_walk", (t, np.cumsum(rng.standard_normal(t.size))), message=("no",))
+    csv("exactly_64", (t[:64], x[:64]), message=("no",))
+    csv("offset_1e6", (t, 1e6 + x), message=None)
+    csv("force_zero", (t, 0 * t, x), head="time [s],force [N],acc\n", message=("force channel is zero everywhere",))
+    csv("force_nan", (t, np.where(np.arange(t.size) == 5, np.nan, 0 * t), x), head="time [s],force [N],acc\n",
+        message=("force", "NaN"))
+    csv("force_constant", (t, 3 + 0 * t, x), head="time [s],force [N],acc\n", message=("constant (3) everywhere",))
+    for band in ("0:0", "2000:3000", "nan:nan", "-5:10", "a:b", "50:40", "1e300:1e301"):
+        csv(f"band_{band}", (t, x), options=("--band", band), message=("--band",))
+    csv("modes_huge", (t, x), options=("--modes", "1000"), message=("--modes 1000", "between 1 and 40"))
+    csv("modes_negative", (t, x), options=("--modes", "-1"), message=("--modes",))
+    csv("modes_text", (t, x), options=("--modes", "two"), message=("--modes",))
+    csv("method_bogus", (t, x), options=("--method", "magic"), message=("--method",))
+    csv("quantity_velocity", (t, x), options=("--quantity", "velocity"), message=None)
+    stereo = np.column_stack([(0.5 * x / np.abs(x).max() * 32767), np.zeros_like(x)]).astype("<i2")
+    for channel, message in (("0", None), ("1", ("constant",)), ("5", ("no channel",))):
+        path = _wav(folder / f"stereo_{channel}.wav", stereo, channels=2)
+        cases.append(Hostile(f"wav_stereo_channel_{channel}", path, ("--channel", channel), message))
+    path = _wav(folder / "u8.wav", (128 + 60 * x / np.abs(x).max()).astype("u1"), bits=8)
+    cases.append(Hostile("wav_8bit", path, (), None))
+    npy = folder / "uint8.npy"
+    np.save(npy, (128 + 100 * x / np.abs(x).max()).astype("u1"))
+    cases.append(Hostile("npy_uint8", npy, ("--fs", "2000"), None))
+    npy = folder / "int64_huge.npy"
+    np.save(npy, (x / np.abs(x).max() * 2.0**62).astype(np.int64))
+    cases.append(Hostile("npy_int64_huge", npy, ("--fs", "2000"), None))
+    npy = folder / "time_backwards.npy"
+    np.save(npy, np.vstack([t[::-1], x]))
+    cases.append(Hostile("npy_time_row_backwards", npy, (), ("--fs",)))
+    return cases
+
+
+def _more_uff_cases(folder: Path) -> list[Hostile]:
+    t, x = _decay()
+    hammer = np.where(np.arange(t.size) < 5, 1.0, 0.0)
+    binary = _add_uff_set(folder / "binary.uff", hammer, t, name="force", spec=13, binary=1)
+    _add_uff_set(binary, x, t, binary=1, node=2)
+    lengths = _add_uff_set(folder / "lengths.uff", x, t, name="ch0")
+    _add_uff_set(lengths, x[:1000], t[:1000], name="ch1", node=2)
+    axes = _add_uff_set(folder / "axes.uff", x, t, name="ch0")
+    _add_uff_set(axes, x, 2 * t, name="ch1", node=2)
+    return [
+        Hostile("uff_binary_force_and_response", binary, (), None),
+        Hostile("uff_different_lengths", lengths, (), ("different lengths",)),
+        Hostile("uff_different_time_axes", axes, (), ("different time axes",)),
+    ]
+
+
 def _path_cases(folder: Path) -> list[Hostile]:
     directory = folder / "adir.csv"
     directory.mkdir()
@@ -285,7 +363,8 @@ def _path_cases(folder: Path) -> list[Hostile]:
 def hostile_records(folder: Path) -> list[Hostile]:
     """Write every hostile record of this module into ``folder``; return them with what each must give."""
     folder = Path(folder)
-    return [*_csv_cases(folder), *_npy_cases(folder), *_uff_cases(folder), *_wav_cases(folder), *_path_cases(folder)]
+    return [*_csv_cases(folder), *_npy_cases(folder), *_uff_cases(folder), *_more_uff_cases(folder),
+            *_wav_cases(folder), *_signal_cases(folder), *_path_cases(folder)]
 
 
 # ---------------------------------------------------------------------------------------------- the tests
@@ -344,10 +423,13 @@ def test_every_hostile_record_gives_a_result_or_one_message_on_the_command_line(
 def test_every_hostile_record_gives_a_result_or_one_input_error_at_the_api(tmp_path):
     failures = {}
     for case in hostile_records(tmp_path):
+        run = case.api()
+        if run is None:
+            continue
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             try:
-                result = identify(read_record(case.path, **case.api_options))
+                result = run()
             except InputError as error:
                 text = f"flexdyn: error: {error}"
                 problems = ["refused"] if case.valid else _check_message(case, text)

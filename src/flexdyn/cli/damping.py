@@ -41,6 +41,16 @@ def _parse_band(text: str | None):
     return lo, hi
 
 
+def _parse_modes(text: str | None) -> int | None:
+    """--modes as an integer (the range is checked by identify); one plain message for anything else."""
+    if text is None:
+        return None
+    try:
+        return int(text)
+    except ValueError:
+        raise InputError(f"--modes {text!r}: must be a whole number of modes, e.g. --modes 2") from None
+
+
 def _split_after(tokens: list[str]) -> tuple[list[str], list[str]]:
     before, after = [], []
     target = before
@@ -153,7 +163,7 @@ def register(app: typer.Typer) -> None:
         method: Annotated[str, typer.Option(help="auto|nls|pencil|logdec|logdec-paper|logdec-regression|"
                                                  "hilbert|half-power")] = "auto",
         band: Annotated[str | None, typer.Option(help="frequency band LO:HI in Hz")] = None,
-        modes: Annotated[int | None, typer.Option(help="number of modes (default: automatic, BIC)")] = None,
+        modes: Annotated[str | None, typer.Option(help="number of modes (default: automatic, BIC)")] = None,
         fs: Annotated[str | None, typer.Option(help="sampling rate when the file has no time column")] = None,
         quantity: Annotated[str | None, typer.Option(help="acceleration|velocity|displacement")] = None,
         interval: Annotated[str, typer.Option(help="before/after interval: welch|bootstrap")] = "welch",
@@ -194,7 +204,7 @@ def register(app: typer.Typer) -> None:
             after_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in after_files]
             _refuse_duplicates(before_records, "")
             _refuse_duplicates(after_records, " (after)")
-        options = {"method": method, "band": band_hz, "modes": modes}
+        options = {"method": method, "band": band_hz, "modes": _parse_modes(modes)}
         before = [identify(r, **options) for r in before_records]
         after = [identify(r, **options) for r in after_records]
         summary_before = summarize(before)

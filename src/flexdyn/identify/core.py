@@ -545,8 +545,8 @@ def _sample_interval(dt) -> float:
 def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed, min_relative_energy):
     if method not in METHODS:
         raise InputError(f"--method {method!r}: must be one of {', '.join(METHODS)}")
-    if modes is not None and modes < 1:
-        raise InputError(f"--modes {modes}: must be >= 1")
+    if modes is not None and not 1 <= modes <= MAX_CANDIDATES:
+        raise InputError(f"--modes {modes}: must be between 1 and {MAX_CANDIDATES} (the modes one fit takes)")
     if isinstance(data, Record):
         from .readers import check_sample_interval
 

@@ -75,7 +75,8 @@ def check_force(force: np.ndarray, dt: float, source: str = "force") -> ForceChe
     peak_index = int(np.argmax(np.abs(f)))
     peak = float(abs(f[peak_index]))
     if peak == 0:
-        raise InputError(f"{source}: the force channel is zero everywhere; no impact to start the decay from")
+        state = "zero everywhere" if baseline == 0 else f"constant ({baseline:.6g}) everywhere"
+        raise InputError(f"{source}: the force channel is {state}; no impact to start the decay from")
     low = np.abs(f) < 0.02 * peak
     warnings = []
     hits = 1
@@ -176,7 +177,7 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Pre
     assumptions: list[str] = []
     force_check = None
     if record.force is not None:
-        force_check = check_force(record.force, dt, source=f"{record.source} force")
+        force_check = check_force(record.force, dt, source=f"{record.name} force")
         warnings.extend(force_check.warnings)
         assumptions.append("onset: end of the force pulse (force below 2 % of its peak)")
     else:
