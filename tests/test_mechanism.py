@@ -510,7 +510,7 @@ def test_compliance_model_needs_every_hinge_profile():
     data = {**kitchen_sink(), "hinge_model": "compliance"}
     with pytest.raises(InputError, match=r"hinge 'spring': hinge_model = \"compliance\" \(top of the file\) needs"):
         from_dict(data, source="m.toml")
-    with pytest.raises(InputError, match="m.toml: hinge 'spring': --hinge-model compliance needs"):
+    with pytest.raises(InputError, match=r"m.toml: hinge 'spring': --hinge-model compliance needs"):
         from_dict(kitchen_sink(), source="m.toml", hinge_model="compliance")
 
 

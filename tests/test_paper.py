@@ -74,6 +74,7 @@ def test_output_is_all_or_nothing(tmp_path, monkeypatch):
         return figures.response_figure(*args, **kwargs)
 
     monkeypatch.setattr(sections, "response_figure", figure_then_failure)
+    monkeypatch.setenv("FLEXDYN_DEBUG", "1")  # let the internal error through instead of its one-line report
     out = tmp_path / "report"
     with pytest.raises(RuntimeError, match="simulated"):
         main(["paper", "--out", str(out)])

@@ -77,8 +77,8 @@ def _describe(dimensionality: Any) -> str:
 
 def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
     ureg = registry()
-    if isinstance(value, bool):
-        raise InputError(f"{name} = {value!r} is not a number")
+    if isinstance(value, bool):  # as TOML and JSON write it
+        raise InputError(f"{name} = {str(value).lower()} is not a number")
     if isinstance(value, int | float | np.floating | np.integer):
         magnitude = float(value)
     else:
