@@ -61,7 +61,8 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
     mech = load_mechanism(file)
     for path in measured or ():
         if not Path(path).is_file():
-            raise InputError(f"--measured {path}: no such file")
+            raise InputError(f"--measured {path}: " + ("is a folder, not a file" if Path(path).is_dir()
+                                                       else "no such file"))
     options = {} if elements_across_neck is None else {"elements_across_neck": elements_across_neck}
     return compare_mechanism(
         mech, [str(p) for p in measured or ()], fem=fem, fem_3d=fem_3d, fem_options=options,
