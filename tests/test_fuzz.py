@@ -141,3 +141,40 @@ def test_report_on_a_valid_drawing(tmp_path_factory, desc):
     out = path.parent / "report"
     _assert_ok(["report", str(path), "--out", str(out), "--elements-across-neck", "1"], str(path), "either",
                desc.text)
+
+
+# ------------------------------------------------------------------------------- regressions found by fuzzing
+def test_a_free_decay_too_long_for_the_fastest_mode_is_refused_before_integrating(monkeypatch):
+    # Found by bench/fuzz.py: a 4-DOF drawing with modes at 1.5 Hz and 6.7 kHz spent 60 s in DOP853 over 40 slow
+    # periods (1.7e5 fast ones) before the peak search refused the duration. Two decoupled modes, 1 Hz and
+    # 10 kHz: 40 s is 4e5 fast periods, 1.3e7 search points, more than the 5e6 the search takes.
+    import numpy as np
+    import scipy.integrate
+
+    from flexdyn.compare import dynamic
+    from flexdyn.errors import InputError
+
+    def must_not_run(*args, **kwargs):
+        raise AssertionError("integrated before refusing the duration")
+
+    monkeypatch.setattr(scipy.integrate, "solve_ivp", must_not_run)
+    w1, w2 = 2 * np.pi * 1.0, 2 * np.pi * 1e4
+    M, K = np.eye(2), np.diag([w1**2, w2**2])
+    C = np.diag([2 * 0.01 * w1, 2 * 0.01 * w2])
+    try:
+        dynamic.compare_free_decay(M, C, K, [1.0, 0.0], [0.0, 0.0], [1.0, 0.0], 40.0)
+    except InputError as error:
+        assert "too long for the model's shortest period" in str(error)
+    else:
+        raise AssertionError("a 1.3e7-point peak search was accepted")
+
+
+def test_the_default_free_decay_is_kept_within_1e4_periods_of_the_fastest_mode():
+    from flexdyn.compare.study import free_decay_duration
+
+    # 10 Hz at zeta 0.001: the envelope needs ln(100) / (2 pi 10 0.001) = 73 s, capped at 300 periods = 30 s
+    assert free_decay_duration(10.0, 0.001) == 30.0
+    # with a 1 kHz mode beside it, 1e4 of its periods = 10 s; with a 100 kHz one, 0.1 s, but never below
+    # 40 periods of the decay's own mode (4 s)
+    assert abs(free_decay_duration(10.0, 0.001, shortest_period=1e-3) - 10.0) < 1e-12
+    assert abs(free_decay_duration(10.0, 0.001, shortest_period=1e-5) - 4.0) < 1e-12

@@ -31,7 +31,14 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import InputError
-from .responses import ExactLinearResponse, IntegratedResponse, Integrator, SingleModeResponse, integrate
+from .responses import (
+    ExactLinearResponse,
+    IntegratedResponse,
+    Integrator,
+    SingleModeResponse,
+    check_duration,
+    integrate,
+)
 
 __all__ = [
     "DEFAULT_PERIODS",
@@ -302,6 +309,7 @@ def compare_free_decay(M, C, K, x0, v0, output, t_end: float, integrator: Integr
         raise InputError(f"duration = {t_end!r} s, must be > 0")
     integrator = integrator or Integrator()
     exact = closed_form_response(M, C, K, x0, v0, output)
+    check_duration(t_end, exact.shortest_period)  # fail before the integration, not a minute after
     numerical: IntegratedResponse = integrate(M, C, K, x0, v0, output, t_end, integrator)
     reference = velocity_peaks(exact, t_end)
     if len(reference) == 0:

@@ -43,6 +43,7 @@ __all__ = [
     "IntegratedResponse",
     "Integrator",
     "SingleModeResponse",
+    "check_duration",
     "integrate",
     "modal_superposition",
 ]
@@ -75,11 +76,28 @@ def _system(M, C, K, x0, v0, output):
     return M, C, K, x0, v0, output
 
 
+# Most grid points the bracketing of the acceleration's zeros may use (40 MB per evaluated array).
+_MAX_GRID = 5_000_000
+
+
+def check_duration(t_end: float, shortest_period: float, t_start: float = 0.0) -> None:
+    """Refuse a free decay whose peaks cannot be searched: more than 5e6 bracketing points over the duration.
+
+    Called before any costly work (an adaptive integration over such a duration takes minutes and only then
+    would the search refuse it).
+    """
+    dt = shortest_period / _SAMPLES_PER_PERIOD
+    count = int(np.ceil((t_end - t_start) / dt)) + 1 if dt > 0 else _MAX_GRID + 1
+    if count > _MAX_GRID:
+        raise InputError(f"duration {t_end:g} s is too long for the model's shortest period ({shortest_period:g} s): "
+                         f"the velocity peaks are searched at {_SAMPLES_PER_PERIOD} points per shortest period, "
+                         f"{count:.3g} points, more than {_MAX_GRID:.0e}; give a shorter duration")
+
+
 def _bracketed_zeros(func, t_end: float, dt: float, t_start: float = 0.0) -> np.ndarray:
     """Zeros of a smooth scalar function on (t_start, t_end], bracketed on a grid and refined with brentq."""
+    check_duration(t_end, dt * _SAMPLES_PER_PERIOD, t_start)
     count = int(np.ceil((t_end - t_start) / dt)) + 1
-    if count > 5_000_000:
-        raise InputError(f"duration {t_end:g} s is too long for the model's shortest period ({dt * 32:g} s)")
     grid = np.linspace(t_start, t_end, count)
     values = func(grid)
     sign = np.sign(values)
@@ -386,6 +404,7 @@ def integrate(M, C, K, x0, v0, output, t_end: float, integrator: Integrator | No
 
         return IntegratedResponse(integrator, shortest, len(t) - 1, evaluate, zeros)
 
+    check_duration(t_end, shortest)  # before the integration: its peaks are searched on this grid
     scale = max(np.abs(np.concatenate([x0, v0 / max(omega_max, 1e-300)])).max(), 1e-300)
     atol = np.concatenate([np.full(n, integrator.atol * scale), np.full(n, integrator.atol * scale * omega_max)])
     options = {} if integrator.step is None else {"max_step": integrator.step}

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 
 from ..errors import InputError
 from ..results import ModalResult
@@ -101,17 +102,29 @@ def output_channel(mechanism, model, output: str | None = None) -> str:
 
 
 def free_decay_duration(frequency: float, zeta: float, minimum_periods: int = 40, maximum_periods: int = 300,
-                        decay_to: float = 0.01) -> float:
+                        decay_to: float = 0.01, shortest_period: float | None = None,
+                        fastest_periods: int = 10_000) -> float:
     """Duration of a free decay: until the envelope falls to ``decay_to``, within [minimum, maximum] periods.
+
+    With ``shortest_period`` (the model's fastest mode, which an integrator must resolve whether excited or not)
+    the duration is also kept within ``fastest_periods`` of it, but never below ``minimum_periods``: a stiff
+    model otherwise costs minutes of integration (a 6.7 kHz mode under an 11.6 Hz one: 1.7e5 steps).
 
     Examples
     --------
     >>> round(free_decay_duration(75.99, 0.0088), 3)
     1.096
+    >>> free_decay_duration(10.0, 0.001)                          # 300 periods: the envelope needs 73 s
+    30.0
+    >>> round(free_decay_duration(10.0, 0.001, shortest_period=1e-3), 6)   # 1e4 periods of a 1 kHz mode
+    10.0
     """
     period = 1.0 / frequency
     decay = np.log(1.0 / decay_to) / (2 * np.pi * frequency * zeta) if zeta > 0 else np.inf
-    return float(np.clip(decay, minimum_periods * period, maximum_periods * period))
+    duration = float(np.clip(decay, minimum_periods * period, maximum_periods * period))
+    if shortest_period is not None and shortest_period > 0:
+        duration = min(duration, max(minimum_periods * period, fastest_periods * shortest_period))
+    return duration
 
 
 def measured_modal_result(result) -> ModalResult:
@@ -241,9 +254,11 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
     fem_index = None
     if fem_mode is not None and channel in fem_mode.port_shapes:
         fem_index = _first_moving_mode(np.asarray(fem_mode.port_shapes[channel]))
+    omega_max = float(np.sqrt(np.abs(scipy.linalg.eigvals(model.K, model.M)).max()))
+    shortest = 2 * np.pi / omega_max if omega_max > 0 and np.isfinite(omega_max) else None
     for zeta in zetas:
         f1 = float(modal["prb"].frequencies[excited])
-        t_end = duration or free_decay_duration(f1, zeta)
+        t_end = duration or free_decay_duration(f1, zeta, shortest_period=shortest)
         C = modal_damping_matrix(model.M, model.K, zeta)
         fem_response = None
         if fem_index is not None:
