@@ -50,8 +50,9 @@ __all__ = [
 LENGTH_UNITS = {"mm": 1e-3, "m": 1.0, "in": 0.0254, "um": 1e-6}
 #: Unit strings a length quantity may be written in, with metres per unit.
 _LENGTH_WORDS = {"mm": 1e-3, "m": 1.0, "um": 1e-6, "in": 0.0254, "cm": 1e-2}
-_PRESETS = ("AISI 1045", "Al 7075-T6", "Ti-6Al-4V", "50CrV4 spring steel", "CuBe2 (C17200)", "steel", "7075",
-            "titanium", "aisi-1045")
+# Exact names and unambiguous aliases; a generic word ("steel", "titanium") is refused as ambiguous.
+_PRESETS = ("AISI 1045", "Al 7075-T6", "Ti-6Al-4V", "50CrV4 spring steel", "CuBe2 (C17200)", "c45", "7075",
+            "ti6al4v", "aisi-1045")
 _MODELS = {
     "circular": ("quadrature", "lobontiu", "paros-weisbord", "paros-weisbord-simplified", "wu-zhou"),
     "elliptical": ("quadrature", "lobontiu"), "corner-filleted": ("quadrature", "lobontiu"),

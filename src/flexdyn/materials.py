@@ -102,15 +102,25 @@ PRESETS: dict[str, Material] = {
     )
 }
 
+#: Other names of one preset: standard designations and their short forms. Each of these names one alloy.
 _ALIASES = {
-    "aisi1045": "AISI 1045", "1045": "AISI 1045", "c45": "AISI 1045", "steel": "AISI 1045",
-    "al7075t6": "Al 7075-T6", "7075t6": "Al 7075-T6", "7075": "Al 7075-T6", "aluminium": "Al 7075-T6",
-    "aluminum": "Al 7075-T6",
-    "ti6al4v": "Ti-6Al-4V", "titanium": "Ti-6Al-4V",
+    "aisi1045": "AISI 1045", "1045": "AISI 1045", "c45": "AISI 1045",
+    "al7075t6": "Al 7075-T6", "7075t6": "Al 7075-T6", "7075": "Al 7075-T6",
+    "ti6al4v": "Ti-6Al-4V", "tigrade5": "Ti-6Al-4V",
     "50crv4springsteel": "50CrV4 spring steel", "50crv4": "50CrV4 spring steel",
-    "springsteel": "50CrV4 spring steel",
     "cube2c17200": "CuBe2 (C17200)", "cube2": "CuBe2 (C17200)", "c17200": "CuBe2 (C17200)",
-    "berylliumcopper": "CuBe2 (C17200)",
+}
+
+#: Generic words that name a family of alloys, not one alloy, with the presets of that family. The alloys of a
+#: family differ in strength, some in stiffness too (6061-T6 yields at 276 MPa, 7075-T6 at 503 MPa; annealed
+#: 1045 steel at 310 MPa, 50CrV4 at 1200 MPa), so a generic word is refused with the candidates, never resolved
+#: silently to one of them.
+_FAMILIES = {
+    "steel": ("AISI 1045", "50CrV4 spring steel"),
+    "springsteel": ("50CrV4 spring steel",),
+    "aluminium": ("Al 7075-T6",), "aluminum": ("Al 7075-T6",), "al": ("Al 7075-T6",),
+    "titanium": ("Ti-6Al-4V",), "ti": ("Ti-6Al-4V",),
+    "berylliumcopper": ("CuBe2 (C17200)",), "copperberyllium": ("CuBe2 (C17200)",), "cube": ("CuBe2 (C17200)",),
 }
 
 
@@ -118,12 +128,49 @@ def _key(name: str) -> str:
     return "".join(ch for ch in name.lower() if ch.isalnum())
 
 
-def material(name: str) -> Material:
-    """The preset called ``name`` (case, spaces and dashes ignored: "aisi-1045", "Al 7075-T6", "ti6al4v")."""
+def _describe(preset: Material) -> str:
+    strength = "" if preset.yield_strength is None else f", yield {preset.yield_strength / 1e6:.4g} MPa"
+    return f"{preset.name!r} (E {preset.E / 1e9:.4g} GPa{strength})"
+
+
+def material(name: str, *, field: str = "material", other: str = "give its E, nu and rho") -> Material:
+    """The preset called ``name`` (case, spaces and dashes ignored: "aisi-1045", "Al 7075-T6", "ti6al4v").
+
+    Parameters
+    ----------
+    name : str
+        A preset's name or an alias naming one alloy ("7075", "ti6al4v", "1045", "c45").
+    field : str
+        What ``name`` was given as, for the message (``"--material"`` on the command line).
+    other : str
+        How to give an alloy that is not a preset, for the message.
+
+    Raises
+    ------
+    InputError
+        ``name`` is not a preset; or it is a generic word ("steel", "aluminium", "titanium", "spring steel") that
+        names a family of alloys: the message lists the presets of the family.
+
+    Examples
+    --------
+    >>> material("ti6al4v").name
+    'Ti-6Al-4V'
+    >>> material("steel")
+    Traceback (most recent call last):
+    ...
+    flexdyn.errors.InputError: material = 'steel' is ambiguous: it names a family of alloys ...
+    """
     key = _key(name)
     for preset in PRESETS.values():
         if _key(preset.name) == key:
             return preset
     if key in _ALIASES:
         return PRESETS[_ALIASES[key]]
-    raise InputError(f"unknown material {name!r}; presets are: {', '.join(PRESETS)}")
+    if key in _FAMILIES:
+        family = _FAMILIES[key]
+        candidates = ", ".join(_describe(PRESETS[c]) for c in family)
+        which = "the preset of that family is" if len(family) == 1 else "the presets of that family are"
+        raise InputError(f"{field} = {name!r} is ambiguous: it names a family of alloys that differ in strength "
+                         f"(and some in stiffness), not one alloy; name the alloy: {which} {candidates}; for "
+                         f"another alloy {other}")
+    raise InputError(f"{field} = {name!r} is not a preset; presets are: {', '.join(PRESETS)}")
