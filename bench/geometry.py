@@ -11,8 +11,8 @@ shared):
    tolerance), with ``section_properties`` of the same polygon (Green's theorem, vectorised) for scale. The
    star's radius grows with n so that its edges stay 20 um long, well above the tolerance.
 2. ``flexdyn check FILE`` in this process (TOML reading, schema, mass properties, every rule of validation) on
-   a ground block whose outline has n vertices (its back an arc of a half-ellipse long enough to keep
-   vertices 10 um apart) with a circular hole of min(n, 10^4) segments (the most a file may ask for), and a
+   a ground block whose outline has n vertices (its back a half circle large enough to keep vertices
+   10 um apart) with a circular hole of min(n, 10^4) segments (the most a file may ask for), and a
    lever on one hinge. The target is under a second for n = 10^4.
 """
 
@@ -102,9 +102,9 @@ def wavy_star(n: int) -> np.ndarray:
 
 def big_mechanism(n: int) -> str:
     """A ground block (outline of n vertices, a hole of min(n, 10^4) segments) and a lever, mm."""
-    half_width = max(20.0, n * 0.01 / np.pi * 1.5)
+    radius = max(20.0, n * 0.01 / np.pi * 1.5)
     angle = np.linspace(np.pi / 2, 3 * np.pi / 2, n - 1)[1:]
-    back = np.column_stack([-4.7 + half_width * np.cos(angle), 15 * np.sin(angle)])
+    back = np.column_stack([-4.7 + radius * np.cos(angle), radius * np.sin(angle)])
     ground = np.vstack([[[-4.7, -15], [-4.7, 15]], back])
     points = ", ".join(f"[{x:.12g}, {y:.12g}]" for x, y in ground)
     return f"""name = "big"
@@ -116,7 +116,7 @@ thickness = "10 mm"
 name = "ground"
 fixed = true
 outline = [{points}]
-holes = [{{ center = [{-4.7 - half_width / 2:.12g}, 0], radius = 3, segments = {min(n, 10_000)} }}]
+holes = [{{ center = [{-4.7 - radius / 2:.12g}, 0], radius = 3, segments = {min(n, 10_000)} }}]
 [[body]]
 name = "lever"
 outline = [[4.7, -5], [64.7, -5], [64.7, 5], [4.7, 5]]

@@ -3,9 +3,11 @@
 A *region* is an outer boundary polygon with optional holes (material removed), as a body outline is. Polygons
 are ``(n, 2)`` arrays of vertices, not closed (the last vertex is not a repeat of the first).
 
-Mass properties follow from Green's theorem (the shoelace formulas); the checks (simple polygon, point in a
-region, a segment lying in a region, two regions overlapping or sharing a boundary) work with an absolute
-tolerance ``tol`` in the polygons' length unit.
+Mass properties follow from Green's theorem (the shoelace formulas, vectorised). The checks (simple polygon,
+point in a region, a segment lying in a region, two regions overlapping or sharing a boundary) work with an
+absolute tolerance ``tol`` in the polygons' length unit: two edges, or a point and an edge, *meet* when their
+distance is at most ``tol``. They use GEOS through shapely (R-trees of edges, prepared geometries, overlays),
+so a polygon of n vertices is checked in O(n log n); 10^4 vertices take milliseconds (bench/geometry.py).
 
 Examples
 --------
@@ -204,7 +206,7 @@ class _Shapes:
     @functools.cached_property
     def areas(self) -> list[shapely.Polygon]:
         """Outline and holes as prepared polygons (point in polygon: even-odd, simple or not)."""
-        polys = [shapely.Polygon(r) for r in self.rings]
+        polys = [shapely.Polygon(r) if len(r) >= 3 else shapely.Polygon() for r in self.rings]
         shapely.prepare(polys)
         return polys
 
@@ -219,9 +221,11 @@ class _Shapes:
     @functools.cached_property
     def region(self) -> shapely.Geometry:
         """The region as one valid, prepared areal geometry: the outline minus the holes."""
-        region = shapely.Polygon(self.rings[0], self.rings[1:])
-        if not shapely.is_valid(region):  # holes touching or outside the outline, or rings not simple
-            outer, *holes = (shapely.make_valid(shapely.Polygon(r)) for r in self.rings)
+        drawable = all(len(r) >= 3 for r in self.rings)
+        region = shapely.Polygon(self.rings[0], self.rings[1:]) if drawable else None
+        if region is None or not shapely.is_valid(region):
+            # holes touching or outside the outline, rings not simple or of fewer than 3 vertices
+            outer, *holes = (shapely.make_valid(p) for p in self.areas)
             region = shapely.difference(outer, shapely.union_all(holes))
         shapely.prepare(region)
         return region
