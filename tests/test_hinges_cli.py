@@ -87,7 +87,7 @@ def test_table_output_shows_models_and_strength(capsys):
     (["circular", "--R", "4.7 mm", "--t", "0.6 mm"], "missing --b"),
     ([*SEED, "--l", "3 mm"], "does not apply"),
     ([*SEED, "--modulus", "thick"], "modulus"),
-    ([*SEED, "--material", "cheese"], "unknown material"),
+    ([*SEED, "--material", "cheese"], "--material = 'cheese' is not a preset; presets are: AISI 1045"),
     ([*SEED, "--material", "AISI 1045", "--E", "200 GPa"], "not both"),
     ([*SEED, "--moment", "1 N m", "--angle", "1 deg"], "not both"),
     ([*SEED, "--kt-model", "guess"], "stress-concentration"),

@@ -31,7 +31,7 @@ import pint
 
 from .errors import InputError
 
-__all__ = ["InputError", "format_si", "registry", "to_si"]
+__all__ = ["InputError", "format_number", "format_share", "format_si", "registry", "to_si"]
 
 
 @functools.cache
@@ -152,3 +152,25 @@ def format_si(value: float, unit: str, display: str | None = None, digits: int =
         value = float(ureg.Quantity(value, unit.replace("^", "**")).to(display.replace("^", "**")).magnitude)
         unit = display
     return f"{value:.{digits}g} {unit}".strip()
+
+
+def format_number(value: float | None, spec: str = ".4g", missing: str = "-") -> str:
+    """``value`` formatted by ``spec`` for a table cell; ``missing`` for None, NaN or inf (never "nan" or "inf").
+
+    >>> format_number(0.0146391, ".4g"), format_number(float("inf")), format_number(None), format_number(float("nan"))
+    ('0.01464', '-', '-', '-')
+    """
+    if value is None or not math.isfinite(value):
+        return missing
+    return f"{value:{spec}}"
+
+
+def format_share(part: float, total: float, missing: str = "-") -> str:
+    """``part`` as a percentage of ``total`` with one decimal, ``missing`` when that is not a number.
+
+    >>> format_share(18.961, 417.142), format_share(1.0, 0.0), format_share(float("nan"), 1.0)
+    ('4.5 %', '-', '-')
+    """
+    if not (math.isfinite(part) and math.isfinite(total)) or total == 0:
+        return missing
+    return f"{100.0 * part / total:.1f} %"

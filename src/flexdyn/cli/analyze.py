@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 
 import numpy as np
@@ -12,9 +13,13 @@ from rich.table import Table
 
 from ..errors import InputError
 from ..outputs import check_target
+from ..units import format_number, format_share
 from ._common import console, load_mechanism, print_json
 
 __all__ = ["analysis", "register"]
+
+#: Effective mass at a port: the name, the SI unit (as in --json) and how the table shows it, by the port's kind.
+_EFFECTIVE = {"m": ("m_eff", "kg", "g", 1e3), "rad": ("J_eff", "kg m^2", "kg m^2", 1.0)}
 
 
 def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -> tuple[dict, object, object]:
@@ -29,6 +34,7 @@ def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -
         "modes": [{"frequency": float(f), "damping_ratio": float(z),
                    "effective_mass": {p: float(m[i]) for p, m in modes.effective_mass.items()}}
                   for i, (f, z) in enumerate(zip(modes.frequencies, modes.damping_ratios, strict=True))],
+        "effective_mass_units": {p: _EFFECTIVE[model.port_units.get(p, "m")][1] for p in modes.effective_mass},
         "hinge_stiffness": dict(model.hinge_stiffness),
         "damping": model.damping,
         "assumptions": list(model.assumptions),
@@ -52,46 +58,71 @@ def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -
     return data, model, modes
 
 
+def _effective_columns(data: dict) -> list[tuple[str, str, float]]:
+    """(port, column label, factor from SI) for each effective-mass column, labelled by the port's kind."""
+    columns = []
+    for port, unit in data["effective_mass_units"].items():
+        name, _, shown, factor = _EFFECTIVE["rad" if unit == "kg m^2" else "m"]
+        columns.append((port, f"{name}[{port}] ({shown})", factor))
+    return columns
+
+
+def _modes_table(data: dict) -> Table:
+    table = Table(title="Modes", show_edge=False)
+    table.add_column("mode", justify="right")
+    table.add_column("f_n (Hz)", justify="right")
+    table.add_column("zeta", justify="right")
+    columns = _effective_columns(data)
+    for _, label, _ in columns:
+        table.add_column(label, justify="right")
+    for i, mode in enumerate(data["modes"][:12]):
+        cells = [str(i + 1), format_number(mode["frequency"], ".5g"), format_number(mode["damping_ratio"], ".4g")]
+        cells += [format_number(mode["effective_mass"][p] * factor, ".4g") for p, _, factor in columns]
+        table.add_row(*cells)
+    return table
+
+
+def _equivalent(data: dict) -> None:
+    """K_eq, J_eq and their breakdowns (one-DOF models)."""
+    rotational = data["unit"] == "rad"
+    unit_k, unit_j, factor_j = ("N m/rad", "kg m^2", 1.0) if rotational else ("N/m", "g", 1e3)
+    name_j = "J_eq" if rotational else "m_eq"
+    console.print(f"K_eq = {data['K_eq']:.6g} {unit_k}   {name_j} = {data['J_eq'] * factor_j:.6g} {unit_j}   about "
+                  f"{data['coordinate']};  f_n = {data['natural_frequency']:.5g} Hz")
+    kt = Table(title="K_eq = sum K_i (d theta_i/dq)^2", show_edge=False)
+    q_unit = data["unit"]
+    for c in ("element", "K_i", "d theta_i/dq", "coefficient", f"contribution ({unit_k})", "share"):
+        kt.add_column(c, justify="right")
+    for name, part in data["K_eq_breakdown"].items():
+        own = ("N/m", "m") if name.startswith("actuator ") else ("N m/rad", "rad")
+        kt.add_row(name, f"{part['stiffness']:.6g} {own[0]}", f"{part['ratio']:.5g} {own[1]}/{q_unit}",
+                   f"{part['coefficient']:.5g}", f"{part['contribution']:.6g}",
+                   format_share(part["contribution"], data["K_eq"]))
+    console.print(kt)
+    jt = Table(title=f"{name_j} breakdown", show_edge=False)
+    jt.add_column("element")
+    jt.add_column(f"contribution ({unit_j})", justify="right")
+    jt.add_column("share", justify="right")
+    for name, value in data["J_eq_breakdown"].items():
+        jt.add_row(name, f"{value * factor_j:.6g}", format_share(value, data["J_eq"]))
+    console.print(jt)
+
+
 def _print(data: dict) -> None:
     console.print(f"[bold]{escape(data['mechanism'])}[/bold]  ({escape(data['source'])})", markup=True)
     coordinates = ", ".join(data["coordinates"][:6]) + (" ..." if data["dof"] > 6 else "")
     console.print(f"hinge model: {data['hinge_model']}   degrees of freedom: {data['dof']}   "
                   f"coordinates: {coordinates}")
-    table = Table(title="Modes", show_edge=False)
-    table.add_column("mode", justify="right")
-    table.add_column("f_n (Hz)", justify="right")
-    table.add_column("zeta", justify="right")
-    ports = list(data["modes"][0]["effective_mass"]) if data["modes"] else []
-    for p in ports:
-        table.add_column(f"m_eff[{p}] (kg)", justify="right")
-    for i, mode in enumerate(data["modes"][:12]):
-        cells = [str(i + 1), f"{mode['frequency']:.5g}", f"{mode['damping_ratio']:.4g}"]
-        cells += [f"{mode['effective_mass'][p]:.4g}" for p in ports]
-        table.add_row(*cells)
-    console.print(table)
+    console.print(_modes_table(data))
     if len(data["modes"]) > 12:
         console.print(f"... {len(data['modes']) - 12} more modes (see --json)")
+    moves = all(math.isfinite(m["effective_mass"][p]) for m in data["modes"][:12] for p in m["effective_mass"])
+    if data["modes"] and data["modes"][0]["effective_mass"]:
+        console.print("  m_eff (g) at a translational port, J_eff (kg m^2) at a rotational one: 1 / phi^2, phi the "
+                      "port's motion in the mass-normalised mode"
+                      + ("" if moves else "; '-': the mode does not move that port (null in --json)"))
     if "K_eq" in data:
-        unit_k, unit_j = ("N m/rad", "kg m^2") if data["unit"] == "rad" else ("N/m", "kg")
-        console.print(f"K_eq = {data['K_eq']:.6g} {unit_k}   J_eq = {data['J_eq']:.6g} {unit_j}   about "
-                      f"{data['coordinate']};  f_n = {data['natural_frequency']:.5g} Hz")
-        kt = Table(title="K_eq = sum K_i (d theta_i/dq)^2", show_edge=False)
-        q_unit = data["unit"]
-        for c in ("element", "K_i", "d theta_i/dq", "coefficient", f"contribution ({unit_k})", "share"):
-            kt.add_column(c, justify="right")
-        for name, part in data["K_eq_breakdown"].items():
-            own = ("N/m", "m") if name.startswith("actuator ") else ("N m/rad", "rad")
-            kt.add_row(name, f"{part['stiffness']:.6g} {own[0]}", f"{part['ratio']:.5g} {own[1]}/{q_unit}",
-                       f"{part['coefficient']:.5g}", f"{part['contribution']:.6g}",
-                       f"{100 * part['contribution'] / data['K_eq']:.1f} %")
-        console.print(kt)
-        jt = Table(title="J_eq breakdown", show_edge=False)
-        jt.add_column("element")
-        jt.add_column(f"contribution ({unit_j})", justify="right")
-        jt.add_column("share", justify="right")
-        for name, value in data["J_eq_breakdown"].items():
-            jt.add_row(name, f"{value:.6g}", f"{100 * value / data['J_eq']:.1f} %")
-        console.print(jt)
+        _equivalent(data)
     if "static" in data:
         st = data["static"]
         console.print("[bold]Static[/bold] (every other port free)", markup=True)

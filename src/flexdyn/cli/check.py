@@ -11,12 +11,18 @@ from ._common import console, load_mechanism, print_json
 __all__ = ["register"]
 
 
+#: The SI unit of every quantity in ``check --json``.
+JSON_UNITS = {"mass": "kg", "inertia": "kg m^2", "position": "m", "thickness": "m", "E": "Pa", "rho": "kg/m^3",
+              "stiffness": "N/m (actuator), N m/rad (hinge)", "damping": "N s/m (actuator)"}
+
+
 def _summary(mech) -> dict:
     from ..mechanism import grubler
 
     return {
         "name": mech.name,
         "source": mech.source,
+        "units": JSON_UNITS,
         "material": {"name": mech.material.name, "E": mech.material.E, "nu": mech.material.nu,
                      "rho": mech.material.rho},
         "thickness": mech.thickness,
@@ -25,11 +31,82 @@ def _summary(mech) -> dict:
                     "inertia": b.inertia} for b in mech.bodies],
         "hinges": [{"name": h.name, "between": h.between, "type": None if h.profile is None else h.profile.type,
                     "model": h.model, "stiffness": h.stiffness} for h in mech.hinges],
-        "ports": [p.name for p in mech.ports],
-        "sensors": [s.name for s in mech.sensors],
-        "actuators": [a.name for a in mech.actuators],
+        "ports": [{"name": p.name, "body": p.body, "at": p.at, "direction": p.direction} for p in mech.ports],
+        "sensors": [{"name": s.name, "port": s.port, "mass": s.mass} for s in mech.sensors],
+        "actuators": [{"name": a.name, "port": a.port, "stiffness": a.stiffness, "moving_mass": a.moving_mass,
+                       "damping": a.damping} for a in mech.actuators],
+        "point_masses": [{"name": m.name, "body": m.body, "at": m.at, "mass": m.mass, "inertia": m.inertia}
+                         for m in mech.point_masses],
         "damping": mech.damping.description,
     }
+
+
+def _length_unit(file: str) -> tuple[str, float]:
+    """The unit the description writes its coordinates in, and metres per unit (the file is valid: it loaded)."""
+    import tomllib
+
+    from ..mechanism import resolve
+    from ..outputs import read_text
+    from ..units import to_si
+
+    unit = tomllib.loads(read_text(resolve(file))).get("length_unit", "mm")
+    return unit, float(to_si(f"1 ({unit})", "m", name="length_unit"))
+
+
+def _point(xy, scale: float) -> str:
+    return f"({xy[0] / scale:.4g}, {xy[1] / scale:.4g})"
+
+
+def _table(title: str, *headers: str) -> Table:
+    """A table whose columns after the first two (names) are numbers, right-aligned."""
+    table = Table(title=title)
+    for i, header in enumerate(headers):
+        table.add_column(header, justify="left" if i < 2 else "right")
+    return table
+
+
+def _inertia(value: float) -> str:
+    return "0" if value == 0 else f"{value:.4e}"
+
+
+def _tables(mech, unit: str, scale: float) -> list[Table]:
+    """The tables of ``check``: bodies, hinges, ports, actuators, sensors, point masses (those present)."""
+    tables = []
+    if mech.bodies:
+        table = _table("Bodies", "body", "fixed", "mass (g)", f"centroid ({unit})", "J_G (kg m^2)")
+        for b in mech.bodies:
+            table.add_row(b.name, "yes" if b.fixed else "", f"{b.mass * 1e3:.4g}", _point(b.centroid, scale),
+                          _inertia(b.inertia))
+        tables.append(table)
+    table = Table("hinge", "between", "profile", "model", "stiffness (N m/rad)", title="Hinges")
+    for h in mech.hinges:
+        profile = "given stiffness" if h.profile is None else h.profile.type
+        given = "from the profile" if h.stiffness is None else f"{h.stiffness:.6g}"
+        table.add_row(h.name, " - ".join(h.between) if h.between else "(lumped)", profile, h.model, given)
+    tables.append(table)
+    if mech.ports:
+        table = _table("Ports", "port", "body", f"at ({unit})", "direction")
+        for p in mech.ports:
+            table.add_row(p.name, p.body, _point(p.at, scale), f"({p.direction[0]:.4g}, {p.direction[1]:.4g})")
+        tables.append(table)
+    if mech.actuators:
+        table = _table("Actuators (spring and damper from ground to the port, along its direction)", "actuator",
+                       "port", "stiffness (N/um)", "moving mass (g)", "damping (N s/m)")
+        for a in mech.actuators:
+            table.add_row(a.name, a.port, f"{a.stiffness * 1e-6:.4g}", f"{a.moving_mass * 1e3:.4g}",
+                          f"{a.damping:.4g}")
+        tables.append(table)
+    if mech.sensors:
+        table = _table("Sensors (a point mass at the port)", "sensor", "port", "mass (g)")
+        for s in mech.sensors:
+            table.add_row(s.name, s.port, f"{s.mass * 1e3:.4g}")
+        tables.append(table)
+    if mech.point_masses:
+        table = _table("Point masses", "point mass", "body", "mass (g)", "inertia (kg m^2)", f"at ({unit})")
+        for m in mech.point_masses:
+            table.add_row(m.name, m.body, f"{m.mass * 1e3:.4g}", _inertia(m.inertia), _point(m.at, scale))
+        tables.append(table)
+    return tables
 
 
 def register(app: typer.Typer) -> None:
@@ -38,29 +115,19 @@ def register(app: typer.Typer) -> None:
         file: str = typer.Argument(..., help="Mechanism description (TOML) or a shipped example name."),
         json: bool = typer.Option(False, "--json", help="Print the summary as JSON (SI units)."),
     ) -> None:
-        """Validate a mechanism description and summarise it: bodies, hinges, ports, degrees of freedom."""
+        """Validate a description and summarise it: bodies, hinges, ports, actuators, sensors, masses, mobility."""
 
         mech = load_mechanism(file)
         summary = _summary(mech)
         if json:
             print_json(summary)
             return
+        unit, scale = _length_unit(file)
         console.print(f"[bold]{escape(mech.name)}[/] ({escape(mech.source)}): valid", markup=True)
         console.print(f"material {mech.material.name}, plate {mech.thickness * 1e3:g} mm, "
                       f"Grübler mobility {summary['dof_grubler']}, {mech.damping.description}")
-        if mech.bodies:
-            table = Table("body", "fixed", "mass (g)", "centroid (mm)", "J_G (kg m^2)", title="Bodies")
-            for b in mech.bodies:
-                table.add_row(b.name, "yes" if b.fixed else "", f"{b.mass * 1e3:.4g}",
-                              f"({b.centroid[0] * 1e3:.4g}, {b.centroid[1] * 1e3:.4g})", f"{b.inertia:.4e}")
+        for table in _tables(mech, unit, scale):
             console.print(table)
-        table = Table("hinge", "between", "profile", "model", title="Hinges")
-        for h in mech.hinges:
-            profile = "given stiffness" if h.profile is None else h.profile.type
-            table.add_row(h.name, " - ".join(h.between) if h.between else "(lumped)", profile, h.model)
-        console.print(table)
-        if mech.ports:
-            console.print("ports: " + ", ".join(p.name for p in mech.ports))
 
     @app.command()
     def examples(

@@ -41,6 +41,27 @@ _DEFAULT_MATERIAL = "AISI 1045"
 # Above this t/l the beam models (all of them) lose their footing: shear and the end blocks' flexibility are no
 # longer small corrections. The seed paper's hinge has t/l = 0.06.
 _SLENDER_LIMIT = 0.5
+# No notch hinge is a metre long: a bare number above this, for a length option, was meant in mm (bare numbers are
+# SI). The same bound as the description files' (flexdyn.mechanism.schema._LARGEST_HINGE).
+_LARGEST_HINGE = 1.0
+
+
+def _length(value, option: str) -> float:
+    """The SI value of the length option ``--option``, refusing a bare number that means more than a metre."""
+    si = float(to_si(value, "m", name=f"--{option}"))
+    bare = isinstance(value, int | float) or (isinstance(value, str) and _is_number(value))
+    if bare and si > _LARGEST_HINGE:
+        raise InputError(f"--{option} = {str(value).strip()} means {si:g} m (bare numbers are SI) and no notch hinge "
+                         f"is over {_LARGEST_HINGE:g} m: write the unit, e.g. --{option} \"{str(value).strip()} mm\"")
+    return si
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _material(name, E, nu, yield_strength) -> tuple[Material, list[str]]:
@@ -53,7 +74,7 @@ def _material(name, E, nu, yield_strength) -> tuple[Material, list[str]]:
         name = _DEFAULT_MATERIAL
         notes.append(f"material: neither --material nor --E given, using the preset {_DEFAULT_MATERIAL}")
     if name is not None:
-        chosen = material(name)
+        chosen = material(name, field="--material", other="give --E (and --nu, --yield-strength)")
         if yield_strength is not None:
             chosen = Material(chosen.name, chosen.E, chosen.nu, chosen.rho,
                               float(to_si(yield_strength, "Pa", name="--yield-strength")),
@@ -87,10 +108,10 @@ def hinge_report(profile_type: str, geometry: dict, b, *, material_name=None, E=
     if missing:
         raise InputError(f"a {key} hinge needs {', '.join('--' + n for n in missing)} "
                          f"(it takes {', '.join('--' + n for n in names)})")
-    params = {n: float(to_si(geometry[n], "m", name=f"--{n}")) for n in names}
+    params = {n: _length(geometry[n], n) for n in names}
     if b is None:
         raise InputError("missing --b, the out-of-plane width of the hinge")
-    b = float(to_si(b, "m", name="--b"))
+    b = _length(b, "b")
     if not b > 0:
         raise InputError(f"--b = {b:.6g} m, must be > 0")
     profile = make_profile(key, **params)
@@ -184,6 +205,7 @@ def _print_report(data: dict) -> None:
 
     table = Table(title="Rotational stiffness K = 1/C_thz,Mz")
     table.add_column("model")
+    table.add_column("K (N m/rad)", justify="right")
     table.add_column("K (N mm/rad)", justify="right")
     table.add_column("vs quadrature", justify="right")
     for name, value in data["stiffness"].items():
@@ -194,7 +216,7 @@ def _print_report(data: dict) -> None:
             shown_dev = "< 1e-12 (round-off)"
         else:
             shown_dev = f"{dev * 100:+.3g} %"
-        table.add_row(name, f"{value * 1e3:,.2f}".replace(",", " "), shown_dev)
+        table.add_row(name, f"{value:.7g}", f"{value * 1e3:,.2f}".replace(",", " "), shown_dev)
     console.print(table)
 
     C = data["compliance_matrix"]
@@ -222,14 +244,14 @@ def _print_report(data: dict) -> None:
     sa = data["allowable_stress"]
     table.add_row("allowable stress", "needs --allowable-stress" if sa is None else f"{sa / 1e6:.6g} MPa")
     if data["max_moment"] is not None:
-        table.add_row("stress-limited moment", f"{data['max_moment'] * 1e3:.6g} N mm")
+        table.add_row("stress-limited moment", f"{data['max_moment']:.6g} N m")
         table.add_row("stress-limited angle", f"{data['max_rotation']:.6g} rad = "
                       f"{math.degrees(data['max_rotation']):.4g} deg")
     else:
         table.add_row("stress-limited angle", "needs --allowable-stress")
     case = data["load_case"]
     if case is not None:
-        table.add_row("load case", f"M = {case['moment'] * 1e3:.6g} N mm, theta = {case['angle']:.6g} rad")
+        table.add_row("load case", f"M = {case['moment']:.6g} N m, theta = {case['angle']:.6g} rad")
         table.add_row("peak stress", f"{case['max_stress'] / 1e6:.6g} MPa"
                       + ("" if case["utilisation"] is None else f" ({case['utilisation'] * 100:.3g} % of allowable)"))
     console.print(table)
