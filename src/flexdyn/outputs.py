@@ -63,7 +63,7 @@ import tempfile
 import threading
 import time
 from collections.abc import Iterator
-from dataclasses import asdict, is_dataclass
+from dataclasses import fields, is_dataclass
 from pathlib import Path
 from typing import Any
 
@@ -418,8 +418,8 @@ def jsonable(value: Any) -> Any:
     >>> jsonable({"f": np.array([1.0, np.nan]), "k": (1, 2)})
     {'f': [1.0, None], 'k': [1, 2]}
     """
-    if is_dataclass(value) and not isinstance(value, type):
-        return jsonable(asdict(value))
+    if is_dataclass(value) and not isinstance(value, type):  # a field with metadata json=False (a model) is left out
+        return {f.name: jsonable(getattr(value, f.name)) for f in fields(value) if f.metadata.get("json", True)}
     if isinstance(value, dict):
         return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple | set):

@@ -113,6 +113,7 @@ def modal(model: FEModel, n: int = 6, solver: str = "auto",
         assumptions=(*model.assumptions, f"modal: shift-invert Lanczos (eigsh), {name} factorisation"),
         details={"ndof": ndof, "idealization": model.idealization, "solver": name,
                  "eigenvalues": lam, "n_nodes": model.mesh.nodes.shape[0]},
+        source_model=model,
     )
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_deformed", "plot_mesh", "plot_mode"]
+__all__ = ["plot_deformed", "plot_mesh", "plot_mode", "plot_shape"]
 
 _EDGES6 = ((0, 3, 1), (1, 4, 2), (2, 5, 0))
 _SUB6 = np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2], [3, 4, 5]])  # a tri6 split into four linear triangles
@@ -63,14 +63,51 @@ def plot_mesh(fmesh, ax=None, edges: bool = True):
 
 
 def plot_mode(model, modes, k: int = 0, ax=None, scale: float | None = None):
-    """Mode ``k`` (0-based): deformed mesh coloured by displacement magnitude over the undeformed outline."""
-    u = model.expand(modes.shapes[:, k])
-    title = f"mode {k + 1}: {modes.frequencies[k]:.5g} Hz ({model.idealization})"
-    return plot_deformed(model.mesh, u, ax=ax, scale=scale, title=title)
+    """Mode ``k`` (0-based) on the mesh: ``modes.plot_shape(k + 1, source_model=model)``.
+
+    Kept for existing callers; :meth:`~flexdyn.results.ModalResult.plot_shape` (1-based, as the command line
+    numbers modes) is the entry point.
+    """
+    return modes.plot_shape(k + 1, ax=ax, scale=scale, source_model=model)
 
 
-def plot_deformed(fmesh, u, ax=None, scale: float | None = None, title: str = ""):
-    """Nodal displacements ``u`` (n, 2) drawn on the mesh, magnified to 10 % of the part size by default."""
+def plot_shape(model, vector, ax=None, scale: float | None = None, title: str = "", normalised: bool = True):
+    """A free-DOF vector of an FE model (a mode shape, a static deflection) drawn on its 2D mesh, magnified.
+
+    Parameters
+    ----------
+    model : FEModel
+        A 2D model (quadratic triangles).
+    vector : (ndof,) array
+        Displacements of the free DOFs, m (``model.expand`` gives the nodal ones).
+    ax : matplotlib Axes, optional
+    scale : float, optional
+        Magnification; default: the largest displacement drawn as 10 % of the part's size.
+    title : str
+    normalised : bool
+        Colour by |u| over its maximum (mode shapes), else by |u| in um (a deflection under a load).
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    from ..errors import InputError
+
+    vector = np.asarray(vector, dtype=float)
+    if vector.shape != (model.ndof,):
+        raise InputError(f"shape of {vector.shape[0] if vector.ndim else 0} values: the model has {model.ndof} "
+                         "free DOFs")
+    if model.mesh.cell_type != "triangle6":
+        raise InputError(f"{model.idealization} model ({model.mesh.cell_type} mesh): shapes are drawn on 2D meshes "
+                         "only; write the 3D shapes with flexdyn.fem.write_vtu and view them in ParaView")
+    return plot_deformed(model.mesh, model.expand(vector), ax=ax, scale=scale, title=title, normalised=normalised)
+
+
+def plot_deformed(fmesh, u, ax=None, scale: float | None = None, title: str = "", normalised: bool = True):
+    """Nodal displacements ``u`` (n, 2) drawn on the mesh, magnified to 10 % of the part size by default.
+
+    Coloured by |u| over its maximum (``normalised``), else by |u| in um. Returns the Axes.
+    """
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
 
@@ -84,14 +121,16 @@ def plot_deformed(fmesh, u, ax=None, scale: float | None = None, title: str = ""
         scale = 0.1 * size / max(mag.max(), 1e-300)
     deformed = nodes + scale * u
     boundary = _curved_edges(nodes, cells, samples=3) * 1e3
-    ax.add_collection(LineCollection(boundary, colors="0.8", linewidths=0.1, rasterized=True))
+    ax.add_collection(LineCollection(boundary, colors="0.7", linewidths=0.2, rasterized=True))
     sub = cells[:, _SUB6].reshape(-1, 3)
-    tpc = ax.tripcolor(deformed[:, 0] * 1e3, deformed[:, 1] * 1e3, sub, mag / max(mag.max(), 1e-300),
+    colour = mag / max(mag.max(), 1e-300) if normalised else mag * 1e6
+    tpc = ax.tripcolor(deformed[:, 0] * 1e3, deformed[:, 1] * 1e3, sub, colour,
                        shading="gouraud", cmap="viridis", rasterized=True)
-    ax.figure.colorbar(tpc, ax=ax, label="|u| (normalised)", shrink=0.8)
+    ax.figure.colorbar(tpc, ax=ax, label="|u| (normalised)" if normalised else "|u| (um)", shrink=0.8)
     ax.set_aspect("equal")
     ax.autoscale()
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
-    ax.set_title(f"{title} (displacements x {scale:.3g})" if title else f"displacements x {scale:.3g}", fontsize=9)
+    magnified = f"displacements x {scale:.3g}, undeformed mesh in grey"
+    ax.set_title(f"{title}\n({magnified})" if title else magnified, fontsize=9)
     return ax

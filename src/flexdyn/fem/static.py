@@ -91,7 +91,8 @@ def static(model: FEModel, force: float = 1.0, solver: str = "auto") -> StaticRe
                         assumptions=(*model.assumptions, "linear static, small displacements",
                                      "hinge rotation: relative best-fit rotation of the cuts at the ends of the "
                                      "hinge zone (neck plus end strips)"),
-                        details={"ndof": model.ndof, "idealization": model.idealization})
+                        details={"ndof": model.ndof, "idealization": model.idealization},
+                        deflection=U[:, 0], source_model=model)
 
 
 def face_moment_loads(fmesh: FEMesh, face_nodes: np.ndarray, centre, normal, moment: float,

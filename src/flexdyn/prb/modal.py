@@ -59,7 +59,7 @@ def modal(model, n_modes: int | None = None) -> ModalResult:
     name = {"prb": "prb", "compliance": "prb-compliance", "lumped": "lumped"}[model.hinge_model]
     return ModalResult(frequencies=omega / (2 * np.pi), damping_ratios=zeta, shapes=shapes,
                        port_shapes=port_shapes, effective_mass=effective, model=name,
-                       assumptions=model.assumptions, details=details)
+                       assumptions=model.assumptions, details=details, source_model=model)
 
 
 def _complex_ratios(model, omega: np.ndarray) -> list[float]:

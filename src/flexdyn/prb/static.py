@@ -107,7 +107,8 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
                         details={"displacements": {p: float(model.ports[p] @ q) for p in ports},
                                  "port_compliance": {p: {r: float(G[a, b]) for b, r in enumerate(ports)}
                                                      for a, p in enumerate(ports)},
-                                 "allowable_rotation": _allowable_rotations(model, allowable)})
+                                 "allowable_rotation": _allowable_rotations(model, allowable)},
+                        deflection=q, source_model=model)
 
 
 def _loads(model, name: str, q: np.ndarray) -> tuple[float, float]:
