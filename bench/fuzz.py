@@ -8,13 +8,14 @@ broken input refused. Prints the counts of exit statuses per command and expecta
 tracebacks (must be 0) and of rule violations with the first reproducers, and the elapsed time.
 
 Each description goes through ``check``; ``analyze --json`` and ``simulate`` run on the descriptions that
-``check`` accepted; the FE commands (``fem --modes 1 --elements-across-neck 1``, ``compare`` on the same coarse
-mesh) run on a random sample of the accepted drawn descriptions: ``--fe-fraction`` of them (default 0.005,
-about 1 in 200). Each record goes through ``damping``.
+``check`` accepted (with either hinge model; simulate with each kind of excitation, sometimes
+``--nonlinear``); the FE commands (``fem --modes 1 --elements-across-neck 1``, ``compare`` on the same coarse
+mesh) run on a random sample of the accepted drawn descriptions: ``--fe-fraction`` of them (default 0.01,
+1 in 100). Each record goes through ``damping``.
 
 Usage::
 
-    .venv/bin/python bench/fuzz.py --n 2000 [--seed 0] [--fe-fraction 0.005] [--show 5]
+    .venv/bin/python bench/fuzz.py --n 2000 [--seed 0] [--fe-fraction 0.01] [--show 5]
 """
 
 from __future__ import annotations
@@ -32,10 +33,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import strategies as S
 
 
-def _simulate_argv(path: str, desc) -> list[str]:
+def _simulate_argv(path: str, desc, rng: random.Random) -> list[str]:
+    """A simulate run at the description's first port, with one of the excitation kinds."""
     port = desc.ports[0] if desc.ports else "no-such-port"
-    force = "1 mN m" if desc.lumped else "1 mN"
-    return ["simulate", path, "--excite", f"pulse:{port}:{force}:1 ms", "--samples", "201"]
+    force, motion = ("1 mN m", "1 mrad") if desc.lumped else ("1 mN", "1 um")
+    excite = rng.choice([f"pulse:{port}:{force}:1 ms", f"step:{port}:{force}", f"harmonic:{port}:{force}:50 Hz",
+                         f"initial-displacement:{port}:{motion}", f"initial-velocity:{port}:{motion}/s"])
+    extra = rng.choice([[], [], ["--hinge-model", "compliance"], ["--nonlinear", "--duration", "5 ms"]])
+    return ["simulate", path, "--excite", excite, "--samples", "201", *extra]
 
 
 class Tally:
@@ -43,10 +48,19 @@ class Tally:
 
     def __init__(self, show: int):
         self.counts: Counter = Counter()
+        self.seconds: Counter = Counter()  # time per command
         self.tracebacks = 0
         self.violations = 0
         self.examples: dict[str, str] = {}  # first reproducer of each distinct failure
         self.show = show
+
+    def run(self, argv: list[str], expect: str, name: str, text: str, why: str) -> S.Outcome:
+        """Run ``argv``, time it and record its outcome."""
+        start = time.perf_counter()
+        outcome = S.run_command(argv)
+        self.seconds[argv[0]] += time.perf_counter() - start
+        self.add(argv[0], expect, outcome, name, argv, text, why)
+        return outcome
 
     def add(self, command: str, expect: str, outcome: S.Outcome, name: str, argv: list[str], text: str,
             why: str) -> None:
@@ -71,34 +85,30 @@ def _run_description(desc, folder: Path, tally: Tally, rng: random.Random, fe_fr
     path = folder / "mechanism.toml"
     path.write_text(desc.text, encoding="utf-8", errors="surrogatepass")
     name = str(path)
-    argv = ["check", name]
-    outcome = S.run_command(argv)
-    tally.add("check", desc.expect, outcome, name, argv, desc.text, desc.why)
+    outcome = tally.run(["check", name], desc.expect, name, desc.text, desc.why)
     if outcome.code != 0:
         return
-    runs = [["analyze", name, "--json"], _simulate_argv(name, desc)]
+    model = rng.choice([[], [], ["--hinge-model", "compliance"]])
+    runs = [["analyze", name, "--json", *model], _simulate_argv(name, desc, rng)]
     if desc.drawn and rng.random() < fe_fraction:
         runs += [["fem", name, "--modes", "1", "--elements-across-neck", "1"],
                  ["compare", name, "--modes", "1", "--elements-across-neck", "1"]]
     for argv in runs:
         # a file check accepted must not be refused for its content by the PRB commands: "either" there
-        expect = "either"
-        tally.add(argv[0], expect, S.run_command(argv), name, argv, desc.text, desc.why)
+        tally.run(argv, "either", name, desc.text, desc.why)
 
 
 def _run_record(record, folder: Path, tally: Tally) -> None:
     path = folder / record.name
     path.write_bytes(record.data)
-    argv = ["damping", str(path)]
-    tally.add("damping", record.expect, S.run_command(argv), path.name, argv, repr(record.data[:600]),
-              record.why)
+    tally.run(["damping", str(path)], record.expect, path.name, repr(record.data[:600]), record.why)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, default=10_000, help="descriptions and records to draw (each)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--fe-fraction", type=float, default=0.005,
+    parser.add_argument("--fe-fraction", type=float, default=0.01,
                         help="share of the accepted drawn descriptions also run through fem and compare")
     parser.add_argument("--show", type=int, default=5, help="reproducers to print")
     parser.add_argument("--only", choices=["descriptions", "records"], default=None)
@@ -125,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{command:<10} {expect:<8} {code!s:>9} {count:>7}")
     print(f"tracebacks: {tally.tracebacks} (must be 0); other rule violations: {tally.violations}")
     print(f"FE commands on a random {args.fe_fraction:.2%} of the accepted drawn descriptions")
+    print("time per command: " + ", ".join(f"{c} {t:.0f} s" for c, t in tally.seconds.most_common()))
     print(f"elapsed: {elapsed:.1f} s")
     for example in tally.examples.values():
         print(example)

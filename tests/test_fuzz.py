@@ -126,7 +126,7 @@ def test_fem_on_a_few_valid_drawings(tmp_path_factory, desc):
     _assert_ok(["fem", str(path), "--modes", "1", "--elements-across-neck", "1"], str(path), "either", desc.text)
 
 
-@examples(2)
+@examples(1)
 @given(valid_descriptions(drawn_only=True))
 def test_compare_on_a_few_valid_drawings(tmp_path_factory, desc):
     path = _write(tmp_path_factory, desc.text)
