@@ -380,6 +380,9 @@ def _material(entry: schema.MaterialEntry) -> tuple[Material | None, list[str]]:
 def _body(entry: schema.BodyEntry, mat: Material | None, thickness: float) -> Body:
     outline = None if entry.outline is None else geometry.orient_ccw(np.array(entry.outline))
     holes = tuple(np.array(h) for h in entry.holes)
+    for array in (outline, *holes):  # frozen like the Body that holds them (geometry then caches their shapes)
+        if array is not None:
+            array.setflags(write=False)
     mass, centroid, inertia = 0.0, np.zeros(2), 0.0
     drawable = (outline is not None
                 and geometry.polygon_problem(outline, validation.length_tolerance(outline)) is None)

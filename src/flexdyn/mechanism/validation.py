@@ -173,17 +173,18 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
         if body.outline is None:
             continue
         ok = True
-        reason = geometry.polygon_problem(body.outline, tol)
+        reason = geometry.polygon_problem(body.outline, tol, at)
         if reason:
             problems.append(f"{label('body', body.name)}: outline {reason}")
             ok = False
         for k, hole in enumerate(body.holes):
-            reason = geometry.polygon_problem(hole, tol)
+            reason = geometry.polygon_problem(hole, tol, at)
             if reason:
                 problems.append(f"{label('body', body.name)}: hole #{k + 1} {reason}")
                 ok = False
-            elif ok and (geometry.boundaries_meet(hole, body.outline, tol) or not all(
-                    geometry.locate(p, body.outline, (), tol) == "inside" for p in hole)):
+            # Boundaries that do not meet leave the hole wholly inside or wholly outside: one vertex tells.
+            elif ok and (geometry.boundaries_meet(hole, body.outline, tol)
+                         or geometry.locate(hole[0], body.outline, (), tol) != "inside"):
                 problems.append(f"{label('body', body.name)}: hole #{k + 1} is not inside the outline "
                                 "(a hole must lie strictly inside it)")
                 ok = False
