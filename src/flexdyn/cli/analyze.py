@@ -82,6 +82,18 @@ def _modes_table(data: dict) -> Table:
     return table
 
 
+def _effective_note(data: dict) -> str:
+    """What the effective-mass columns hold, in the units shown, and what a dash means (empty without ports)."""
+    kinds = set(data["effective_mass_units"].values())
+    if not kinds:
+        return ""
+    what = {"kg": "m_eff (g) at a translational port", "kg m^2": "J_eff (kg m^2) at a rotational port"}
+    shown = [what[k] for k in ("kg", "kg m^2") if k in kinds]
+    dash = any(not math.isfinite(v) for m in data["modes"][:12] for v in m["effective_mass"].values())
+    return ("  " + " and ".join(shown) + ": 1 / u^2, u the port's motion in the mass-normalised mode"
+            + ("; '-': the mode does not move that port (null in --json)" if dash else ""))
+
+
 def _equivalent(data: dict) -> None:
     """K_eq, J_eq and their breakdowns (one-DOF models)."""
     rotational = data["unit"] == "rad"
@@ -116,11 +128,9 @@ def _print(data: dict) -> None:
     console.print(_modes_table(data))
     if len(data["modes"]) > 12:
         console.print(f"... {len(data['modes']) - 12} more modes (see --json)")
-    moves = all(math.isfinite(m["effective_mass"][p]) for m in data["modes"][:12] for p in m["effective_mass"])
-    if data["modes"] and data["modes"][0]["effective_mass"]:
-        console.print("  m_eff (g) at a translational port, J_eff (kg m^2) at a rotational one: 1 / phi^2, phi the "
-                      "port's motion in the mass-normalised mode"
-                      + ("" if moves else "; '-': the mode does not move that port (null in --json)"))
+    note = _effective_note(data)
+    if note:
+        console.print(note)
     if "K_eq" in data:
         _equivalent(data)
     if "static" in data:

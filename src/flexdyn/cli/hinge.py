@@ -216,7 +216,7 @@ def _print_report(data: dict) -> None:
             shown_dev = "< 1e-12 (round-off)"
         else:
             shown_dev = f"{dev * 100:+.3g} %"
-        table.add_row(name, f"{value:.7g}", f"{value * 1e3:,.2f}".replace(",", " "), shown_dev)
+        table.add_row(name, f"{value:#.7g}", f"{value * 1e3:,.2f}".replace(",", " "), shown_dev)
     console.print(table)
 
     C = data["compliance_matrix"]
