@@ -45,14 +45,16 @@ def _num(x, digits: int = 4) -> str:
     return f"{x:.{digits}g}"
 
 
-def _si(x, unit: str, digits: int = 4) -> str:
-    """``x`` in ``unit`` with an SI prefix keeping 1 <= |mantissa| < 1000 ("12.3 um"); "-" when not finite."""
+def _si(x, unit: str, digits: int = 4, up: bool = False) -> str:
+    """``x`` in ``unit`` with an SI prefix below 1 ("12.3 um"), and above 1 only when ``up`` ("473 MPa")."""
     try:
         x = float(x)
     except (TypeError, ValueError):
         return "-"
     if not np.isfinite(x):
         return "-"
+    if abs(x) >= 1.0 and not up:
+        return f"{_num(x, digits)} {unit}"
     for factor, prefix in _PREFIXES:
         if abs(x) >= factor:
             return f"{x / factor:.{digits}g} {prefix}{unit}"
@@ -130,6 +132,12 @@ def _mechanism_name(source) -> str:
     if mech is None:
         mech = getattr(getattr(source, "mesh", None), "mechanism", None)
     return getattr(mech, "name", "") or ""
+
+
+def _of(source) -> str:
+    """The mechanism's name for a result's head line (`` of 'name'``), or "" when the model is not known."""
+    name = _mechanism_name(source)
+    return f" of '{_short(name, 60)}'" if name else ""
 
 
 def _plots_module(source):
@@ -241,7 +249,7 @@ class ModalResult:
         f = np.asarray(self.frequencies, dtype=float)
         n = f.size
         span = f" ({_num(f[0])} Hz)" if n == 1 else (f", {_num(f[0])} Hz to {_num(f[-1])} Hz" if n else "")
-        head = f"ModalResult ({self._label()}): {n} mode{'s' if n != 1 else ''}{span}"
+        head = f"ModalResult ({self._label()}){_of(self.source_model)}: {n} mode{'s' if n != 1 else ''}{span}"
         units = _port_units(self.source_model)
         ports = list(self.effective_mass)[:3]
         lines = []
@@ -264,7 +272,8 @@ class ModalResult:
             masses = [float(self.effective_mass[p][i]) * (1.0 if mass_unit[p] != "g" else 1e3) for p in ports]
             rows.append([str(i + 1), _num(f, 6), _num(z), *(_num(m) for m in masses)])
         count = f"{len(rows)} mode{'s' if len(rows) != 1 else ''}"
-        return _html_block("ModalResult", f"({self._label()}): {count}", [_html_table(columns, rows)],
+        return _html_block("ModalResult", f"({self._label()}){_of(self.source_model)}: {count}",
+                           [_html_table(columns, rows)],
                            self.assumptions, tuple(self.details.get("warnings", ())))
 
     def plot(self, ax=None):
@@ -412,7 +421,7 @@ class StaticResult:
         return out
 
     def __repr__(self) -> str:
-        head = f"StaticResult ({self.model or 'static'}): {self._load_text()}"
+        head = f"StaticResult ({self.model or 'static'}){_of(self.source_model)}: {self._load_text()}"
         lines = []
         if self.port_stiffness:
             lines.append("port stiffness: " + _listed(
@@ -430,7 +439,7 @@ class StaticResult:
                          + (f" (safety factor {_num(factor)})" if factor else ""))
         if self.hinge_stresses:
             worst = sorted(self.hinge_stresses.items(), key=lambda item: -abs(item[1]))
-            lines.append("largest hinge stress: " + _listed([f"{h} {_si(v, 'Pa')}" for h, v in worst], 3))
+            lines.append("largest hinge stress: " + _listed([f"{h} {_si(v, 'Pa', up=True)}" for h, v in worst], 3))
         return _text_summary(head, lines, self.assumptions, self.details.get("warnings", ()))
 
     def _repr_html_(self) -> str:
@@ -449,9 +458,10 @@ class StaticResult:
         if hinges:
             tables.append(_html_table(["hinge", "rotation", "max. stress"],
                                       [[h, _si(self.hinge_rotations.get(h), "rad"),
-                                        _si(self.hinge_stresses.get(h), "Pa")] for h in hinges],
+                                        _si(self.hinge_stresses.get(h), "Pa", up=True)] for h in hinges],
                                       "hinges under the load case"))
-        return _html_block("StaticResult", f"({self.model or 'static'}): {self._load_text()}", tables,
+        return _html_block("StaticResult", f"({self.model or 'static'}){_of(self.source_model)}: "
+                           f"{self._load_text()}", tables,
                            self.assumptions, tuple(self.details.get("warnings", ())))
 
     def plot(self, fig=None, scale: float | None = None):
