@@ -254,19 +254,23 @@ def _check_overlaps(gmsh, mech, zones, owners, nb, areas_body, areas_zone) -> No
     scale = max(areas_body)
     for key, area in shared.items():
         bodies = [mech.bodies[i].name for i in key if i < nb]
-        hinges = [mech.hinges[i - nb].name for i in key if i >= nb]
+        hinges = [mech.hinges[i - nb] for i in key if i >= nb]
         if area < 1e-9 * scale:
             continue
         if len(bodies) > 1:
             raise InputError(f"bodies {' and '.join(repr(b) for b in bodies)} overlap "
                              f"({area * 1e6:.3g} mm^2)")
-        if len(hinges) > 1:
-            raise InputError(f"hinges {' and '.join(repr(h) for h in hinges)} overlap ({area * 1e6:.3g} mm^2)")
+        # The end strips of two hinges on one body may cross inside that body (a drive hinge close to a pivot):
+        # there they are both that body's material, and the part is their union.
+        in_one_body = len(bodies) == 1 and all(bodies[0] in h.between for h in hinges)
+        if len(hinges) > 1 and not in_one_body:
+            raise InputError(f"hinges {' and '.join(repr(h.name) for h in hinges)} overlap "
+                             f"({area * 1e6:.3g} mm^2)")
     for j, (zone, hinge) in enumerate(zip(zones, mech.hinges, strict=True)):
         strip_area = [zone.strip * float(zone.thickness(-zone.length / 2)),
                       zone.strip * float(zone.thickness(zone.length / 2))]
         for i, body in enumerate(mech.bodies):
-            area = shared.get((i, nb + j), 0.0)
+            area = sum(a for key, a in shared.items() if i in key and nb + j in key)
             if body.name in hinge.between:
                 end = hinge.between.index(body.name)
                 if hinge.between[0] == hinge.between[1]:
