@@ -235,6 +235,12 @@ def test_check_lists_actuators_sensors_point_masses_and_ports_with_units(tmp_pat
     assert row(out, "lever")[1:] == ["16.86", "(3.3, 0)", row(out, "lever")[-1]]
 
 
+def test_check_reads_the_length_unit_of_a_file_with_a_byte_order_mark(tmp_path, capsys):
+    path = tmp_path / "bom.toml"
+    path.write_text("\ufeff" + LEVER, encoding="utf-8")
+    assert row(output(capsys, ["check", str(path)]), "screw")[-1] == "(6, 0.2)"
+
+
 def test_check_json_gives_the_same_entries_in_si(tmp_path, capsys):
     data = json.loads(output(capsys, ["check", str(write(tmp_path, LEVER)), "--json"]))
     assert data["actuators"] == [{"name": "stack", "port": "input", "stiffness": pytest.approx(25e6),

@@ -49,7 +49,8 @@ def _length_unit(file: str) -> tuple[str, float]:
     from ..outputs import read_text
     from ..units import to_si
 
-    unit = tomllib.loads(read_text(resolve(file))).get("length_unit", "mm")
+    text = read_text(resolve(file)).removeprefix("\ufeff")  # as the loader reads it (a byte-order mark is allowed)
+    unit = tomllib.loads(text).get("length_unit", "mm")
     return unit, float(to_si(f"1 ({unit})", "m", name="length_unit"))
 
 
