@@ -18,6 +18,18 @@ def test_check_accepts_every_example(name, capsys):
     assert all(body["mass"] > 0 for body in summary["bodies"])
 
 
+def test_check_lists_the_bridge_actuators_and_point_masses(capsys):
+    # bridge-amplifier.toml: two actuators of 50 N/um, point masses of 1.17 g at (+-20, 0) mm
+    assert main(["check", "bridge-amplifier", "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert [a["stiffness"] for a in summary["actuators"]] == pytest.approx([50e6, 50e6])
+    assert [m["mass"] for m in summary["point_masses"]] == pytest.approx([1.17e-3, 1.17e-3])
+    assert [m["at"] for m in summary["point_masses"]] == pytest.approx([[-0.02, 0.0], [0.02, 0.0]])
+    assert main(["check", "bridge-amplifier"]) == 0
+    out = capsys.readouterr().out
+    assert "stiffness (N/um)" in out and "Point masses" in out and "at (mm)" in out
+
+
 def test_check_reports_a_bad_file_with_exit_2(tmp_path, capsys):
     bad = tmp_path / "bad.toml"
     bad.write_text(

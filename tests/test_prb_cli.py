@@ -27,6 +27,14 @@ def test_analyze_paper_lumped_json(capsys):
     assert coefficients == pytest.approx({"hinge 1": 1, "hinge 2-1": 6, "hinge 2-2": 6, "hinge 3": 9})
 
 
+def test_analyze_paper_lumped_labels_its_inertia_in_kg_m2(capsys):
+    # theta_1 is a rotation: its effective "mass" is an inertia, J_eq = 1.83e-3 kg m^2 (a column once said "(kg)")
+    assert main(["analyze", "paper-lumped"]) == 0
+    out = capsys.readouterr().out
+    assert "J_eff[theta_1] (kg m^2)" in out and "(kg)" not in out
+    assert "K_eq = 417.142 N m/rad" in out
+
+
 def test_analyze_lever_with_figures(tmp_path, capsys):
     out = tmp_path / "lever"
     data = _json(capsys, ["analyze", "lever-1-3", "--json", "--out", str(out)])
