@@ -24,7 +24,7 @@ def test_check_lists_the_bridge_actuators_and_point_masses(capsys):
     summary = json.loads(capsys.readouterr().out)
     assert [a["stiffness"] for a in summary["actuators"]] == pytest.approx([50e6, 50e6])
     assert [m["mass"] for m in summary["point_masses"]] == pytest.approx([1.17e-3, 1.17e-3])
-    assert [m["at"] for m in summary["point_masses"]] == pytest.approx([[-0.02, 0.0], [0.02, 0.0]])
+    assert [c for m in summary["point_masses"] for c in m["at"]] == pytest.approx([-0.02, 0.0, 0.02, 0.0])
     assert main(["check", "bridge-amplifier"]) == 0
     out = capsys.readouterr().out
     assert "stiffness (N/um)" in out and "Point masses" in out and "at (mm)" in out
