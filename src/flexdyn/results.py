@@ -122,6 +122,13 @@ def _html_block(title: str, subtitle: str, tables: list[str], assumptions=(), wa
     return "".join(parts)
 
 
+def _round_off(values: dict[str, float], rtol: float = 1e-9) -> dict[str, float]:
+    """Entries below ``rtol`` times the largest set to 0 (a hinge an unloaded link leaves at round-off: 3 nPa)."""
+    finite = [abs(float(v)) for v in values.values() if np.isfinite(v)]
+    top = max(finite, default=0.0)
+    return {k: 0.0 if np.isfinite(v) and abs(float(v)) <= rtol * top else float(v) for k, v in values.items()}
+
+
 def _port_units(source) -> dict[str, str]:
     """Unit of each port's displacement ("m" or "rad") from the model a result came from (default "m")."""
     return dict(getattr(source, "port_units", None) or {})
@@ -438,7 +445,7 @@ class StaticResult:
             lines.append("stroke: " + _listed([f"{p} {_si(u, self._units(p)[0])}" for p, u in self.stroke.items()])
                          + (f" (safety factor {_num(factor)})" if factor else ""))
         if self.hinge_stresses:
-            worst = sorted(self.hinge_stresses.items(), key=lambda item: -abs(item[1]))
+            worst = sorted(_round_off(self.hinge_stresses).items(), key=lambda item: -abs(item[1]))
             lines.append("largest hinge stress: " + _listed([f"{h} {_si(v, 'Pa', up=True)}" for h, v in worst], 3))
         return _text_summary(head, lines, self.assumptions, self.details.get("warnings", ()))
 
@@ -455,10 +462,11 @@ class StaticResult:
                                       [[i, o, _num(a)] for (i, o), a in self.amplification.items()],
                                       "displacement amplification u_to / u_from"))
         hinges = list(dict.fromkeys([*self.hinge_rotations, *self.hinge_stresses]))
+        rotations, stresses = _round_off(self.hinge_rotations), _round_off(self.hinge_stresses)
         if hinges:
             tables.append(_html_table(["hinge", "rotation", "max. stress"],
-                                      [[h, _si(self.hinge_rotations.get(h), "rad"),
-                                        _si(self.hinge_stresses.get(h), "Pa", up=True)] for h in hinges],
+                                      [[h, _si(rotations.get(h), "rad"), _si(stresses.get(h), "Pa", up=True)]
+                                       for h in hinges],
                                       "hinges under the load case"))
         return _html_block("StaticResult", f"({self.model or 'static'}){_of(self.source_model)}: "
                            f"{self._load_text()}", tables,

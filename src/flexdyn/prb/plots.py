@@ -29,7 +29,7 @@ from .bodies import rotation
 __all__ = ["draw_mechanism", "draw_mode", "draw_modes", "plot_shape"]
 
 _LENGTH_UNITS = {"m": 1.0, "mm": 1e3}
-_UNDEFORMED = {"color": "0.8", "alpha": 0.4}
+_UNDEFORMED = {"color": "0.8", "alpha": 0.4, "hinge_color": "0.6"}
 _DEFORMED = {"color": "tab:orange", "alpha": 0.8}
 
 
@@ -64,7 +64,8 @@ def _extent(mech) -> float:
 
 
 def draw_mechanism(mech, ax=None, displacement: dict | None = None, color: str = "tab:blue",
-                   ports: bool = True, alpha: float = 0.8, labels: bool = True, unit: str = "mm"):
+                   ports: bool = True, alpha: float = 0.8, labels: bool = True, unit: str = "mm",
+                   hinge_color: str = "tab:red"):
     """Draw bodies (ground hatched), hinges and ports; ``displacement`` maps body names to ``[u_x, u_y, phi]``.
 
     Parameters
@@ -74,6 +75,7 @@ def draw_mechanism(mech, ax=None, displacement: dict | None = None, color: str =
     displacement : dict of str to (3,) array, optional
         Rigid motion of each body (m, m, rad), drawn exactly (no linearisation).
     color, alpha : matplotlib colour and opacity of the moving bodies.
+    hinge_color : matplotlib colour of the hinges.
     ports, labels : bool
         Draw the port arrows; write hinge and port names (undisplaced drawing only).
     unit : {"mm", "m"}
@@ -112,8 +114,8 @@ def draw_mechanism(mech, ax=None, displacement: dict | None = None, color: str =
         length = float(hinge.profile.length) if hinge.profile is not None else 0.02 * size
         e = np.array([np.cos(hinge.axis), np.sin(hinge.axis)]) * length / 2
         ax.plot([(at[0] - e[0]) * s, (at[0] + e[0]) * s], [(at[1] - e[1]) * s, (at[1] + e[1]) * s],
-                color="tab:red", lw=2)
-        ax.plot(*(at * s), "o", color="tab:red", ms=3)
+                color=hinge_color, lw=2)
+        ax.plot(*(at * s), "o", color=hinge_color, ms=3)
         if labels and not displacement:
             ax.annotate(hinge.name, at * s, xytext=(3, 3), textcoords="offset points", fontsize=7, color="tab:red")
     if ports:
@@ -186,7 +188,7 @@ def plot_shape(model, z, ax=None, scale: float | None = None, title: str = "", u
     draw_mechanism(mech, ax=ax, ports=False, labels=False, unit=unit, **_UNDEFORMED)
     draw_mechanism(mech, ax=ax, displacement=displaced, ports=False, unit=unit, **_DEFORMED)
     magnified = f"motion x {scale:.3g}"
-    ax.set_title(f"{title} ({magnified})" if title else magnified, fontsize=9)
+    ax.set_title(f"{title}\n({magnified})" if title else magnified, fontsize=9)
     if legend:
         ax.legend(handles=_legend_handles(), loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
                   fontsize=8, frameon=False)
