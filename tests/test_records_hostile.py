@@ -363,6 +363,7 @@ def _path_cases(folder: Path) -> list[Hostile]:
 def hostile_records(folder: Path) -> list[Hostile]:
     """Write every hostile record of this module into ``folder``; return them with what each must give."""
     folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
     return [*_csv_cases(folder), *_npy_cases(folder), *_uff_cases(folder), *_more_uff_cases(folder),
             *_wav_cases(folder), *_signal_cases(folder), *_path_cases(folder)]
 
@@ -547,3 +548,47 @@ def test_a_ten_million_by_one_npy_is_one_channel(tmp_path):
     record = read_record(path, fs=FS)
     assert record.signal.shape == (10**7,) and record.channel == "0"
     assert record.signal[: x.size] == pytest.approx(x)
+
+
+def _mutate(data: bytes, rng) -> bytes:
+    """Damage a file as disks, transfers and editors do: flipped bytes (anywhere or in the header), a cut, a hole."""
+    data = bytearray(data)
+    kind = rng.integers(4)
+    if kind == 0:
+        for _ in range(rng.integers(1, 20)):
+            data[rng.integers(len(data))] = rng.integers(256)
+    elif kind == 1:
+        data = data[: rng.integers(len(data))]
+    elif kind == 2:
+        for _ in range(rng.integers(1, 6)):
+            data[rng.integers(min(len(data), 200))] = rng.integers(256)
+    else:
+        start = rng.integers(len(data))
+        data = data[:start] + data[start + rng.integers(1, 500) :]
+    return bytes(data)
+
+
+def test_damaged_files_give_a_result_or_an_input_error(tmp_path):
+    """Valid records of every format, damaged at random (seeded): the reader and the fit may accept what is left
+    or refuse it, but never with another exception, a warning or a message of several lines. (A wider run of
+    the same, 4000 damaged files, found numpy's TokenError on a garbled NPY header and a NaN Jacobian in the
+    fit from a singular trial step.)"""
+    originals = [c for c in hostile_records(tmp_path / "originals") if c.valid and c.api() is not None]
+    rng = np.random.default_rng(2024)
+    failures = []
+    for trial in range(80):
+        case = originals[trial % len(originals)]
+        path = tmp_path / f"damaged_{trial}{case.path.suffix}"
+        path.write_bytes(_mutate(case.path.read_bytes(), rng))
+        damaged = Hostile(case.name, path, case.options, None)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                damaged.api()()
+            except InputError as error:
+                if "\n" in str(error) or path.name not in str(error):
+                    failures.append(f"{case.name} #{trial}: message {error!r}")
+            except Exception as error:  # the point: anything but InputError is the bug
+                failures.append(f"{case.name} #{trial}: {type(error).__name__}: {error}")
+        failures += [f"{case.name} #{trial}: {w.category.__name__}: {w.message}" for w in caught]
+    assert not failures, "\n".join(failures)

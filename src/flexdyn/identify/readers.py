@@ -229,6 +229,8 @@ def _is_force_name(name: str) -> bool:
 
 
 def _looks_like_impulse(x: np.ndarray) -> bool:
+    if not np.all(np.isfinite(x)):
+        return False  # check_record refuses the samples; no role to guess
     energy = np.sort((x - np.median(x)) ** 2)[::-1]
     total = energy.sum()
     if total == 0:
@@ -238,8 +240,10 @@ def _looks_like_impulse(x: np.ndarray) -> bool:
 
 
 def _is_time_column(x: np.ndarray) -> bool:
+    if x.size <= 2 or not np.all(np.isfinite(x)):
+        return False
     step = np.diff(x)
-    return bool(x.size > 2 and np.all(np.isfinite(x)) and np.all(step > 0) and abs(x[0]) < 10 * np.mean(step) + 1e3)
+    return bool(np.all(step > 0) and abs(x[0]) < 10 * np.mean(step) + 1e3)
 
 
 def _assemble(
@@ -456,6 +460,17 @@ def _read_csv(path: Path, fs, channel, quantity) -> Record:
     return _assemble(source, names, units, [table[:, i] for i in range(table.shape[1])], dt, channel, quantity)
 
 
+def _library_reason(error: Exception, with_type: bool = False) -> str:
+    """A reading library's complaint as one short line: its first line (the rest of some messages is advice to
+    programmers), at most 160 characters; the exception's name when it says nothing."""
+    lines = str(error).strip().splitlines()
+    text = " ".join(lines[0].split()) if lines else ""
+    text = text if len(text) <= 160 else text[:157] + "..."
+    if not text:
+        return type(error).__name__
+    return f"{type(error).__name__}: {text}" if with_type else text
+
+
 def _kind_problem(dtype: np.dtype) -> str | None:
     """Why samples of ``dtype`` are not numbers, or ``None`` when they are (integer or float; complex later)."""
     if dtype.kind in "iufc":
@@ -488,7 +503,8 @@ def numeric_samples(values, source: str) -> np.ndarray:
                 f"at sample {k}); a free decay is real: save its real time series (a spectrum or FRF is not a decay)"
             )
         array = array.real
-    return np.asarray(array, dtype=float)
+    with np.errstate(invalid="ignore"):  # a signalling NaN warns when cast; check_record reports every NaN
+        return np.asarray(array, dtype=float)
 
 
 def _npy_columns(array: np.ndarray, source: str) -> tuple[list[str], list[np.ndarray]]:
@@ -521,9 +537,13 @@ def _npy_columns(array: np.ndarray, source: str) -> tuple[list[str], list[np.nda
 def _read_npy(path: Path, fs, channel, quantity) -> Record:
     source = path.name
     try:
-        array = np.load(path, allow_pickle=False)
-    except (ValueError, OSError, EOFError) as error:
-        reason = str(error) or "the file is empty"
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a garbled header makes numpy's parser warn before it fails
+            array = np.load(path, allow_pickle=False)
+    except MemoryError:
+        raise InputError(f"{source}: the array its header declares does not fit in memory") from None
+    except Exception as error:  # a garbled header makes numpy raise ValueError, EOFError, TokenError, SyntaxError...
+        reason = "the file is empty" if isinstance(error, EOFError) and not str(error) else _library_reason(error)
         raise InputError(f"{source}: not a NumPy array file ({reason})") from None
     if not isinstance(array, np.ndarray):  # np.load opens a zip (.npz) archive whatever the suffix
         array.close()
@@ -542,7 +562,7 @@ def _uff_sets(path: Path, source: str) -> list[dict]:
         uff = pyuff.UFF(str(path))
         types = [int(t) for t in uff.get_set_types()]
     except Exception as error:  # pyuff raises bare Exceptions (and worse) for malformed files
-        raise InputError(f"{source}: not a readable UFF file ({error or type(error).__name__})") from None
+        raise InputError(f"{source}: not a readable UFF file ({_library_reason(error)})") from None
     if not types:
         raise InputError(f"{source}: not a readable UFF file: no data set found (a universal file holds blocks "
                          f"between lines '    -1'; is the file cut short or of another format?)")
@@ -556,7 +576,7 @@ def _uff_sets(path: Path, source: str) -> list[dict]:
         for dataset in sets:
             dataset["data"], dataset["x"] = np.asarray(dataset["data"]), np.asarray(dataset["x"])
     except Exception as error:  # a set that pyuff cannot parse: truncated, garbled numbers, missing fields
-        reason = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
+        reason = _library_reason(error, with_type=True)
         raise InputError(f"{source}: not a readable UFF file: a type 58 set cannot be read ({reason})") from None
     return sets
 
@@ -681,7 +701,7 @@ def _read_wav(path: Path, fs, channel, quantity) -> Record:
             warnings.simplefilter("ignore", wavfile.WavFileWarning)
             rate, data = wavfile.read(str(path))
     except Exception as error:  # scipy raises ValueError, struct.error, ZeroDivisionError... for broken headers
-        raise InputError(f"{source}: not a readable WAV file ({error or type(error).__name__})") from None
+        raise InputError(f"{source}: not a readable WAV file ({_library_reason(error)})") from None
     if data.size == 0:
         raise InputError(f"{source}: the WAV file holds no samples")
     rate = sampling_rate(rate, f"{source}: sampling rate in the WAV header")

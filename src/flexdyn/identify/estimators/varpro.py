@@ -49,21 +49,31 @@ class _Problem:
             phi = basis(self.t, sigma, omega, offset=self.offset)
         if not np.all(np.isfinite(phi)) or np.any(sigma * self.t[-1] < -50.0):
             # a trial step with a mode growing by e^50 or more: a huge residual makes the solver refuse it
-            self.phi = np.nan_to_num(phi, nan=0.0, posinf=0.0, neginf=0.0)
-            self.q = np.linalg.qr(self.phi)[0]
-            self.coefficients = np.zeros(phi.shape[1])
-            self.residual = np.full_like(self.x, 1e6 * (np.max(np.abs(self.x)) + 1.0))
-            self._key = key
+            self._reject(key, phi)
             return
         q, r = np.linalg.qr(phi)
         qtx = q.T @ self.x
-        try:
-            coefficients = np.linalg.solve(r, qtx)
-        except np.linalg.LinAlgError:
-            # two trial modes coincide: the least-norm amplitudes keep the residual defined
-            coefficients = np.linalg.lstsq(phi, self.x, rcond=None)[0]
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            try:
+                coefficients = np.linalg.solve(r, qtx)
+            except np.linalg.LinAlgError:
+                coefficients = np.full(phi.shape[1], np.nan)
+            if not np.all(np.isfinite(coefficients)):
+                # two trial modes coincide (r singular): the least-norm amplitudes keep the residual defined
+                coefficients = np.linalg.lstsq(phi, self.x, rcond=None)[0]
+        if not np.all(np.isfinite(coefficients)):
+            self._reject(key, phi)
+            return
         self.phi, self.q, self.coefficients = phi, q, coefficients
         self.residual = self.x - q @ qtx
+        self._key = key
+
+    def _reject(self, key, phi):
+        """A trial the solver must refuse: a huge residual and a harmless (finite) Jacobian."""
+        self.phi = np.nan_to_num(phi, nan=0.0, posinf=0.0, neginf=0.0)
+        self.q = np.linalg.qr(self.phi)[0]
+        self.coefficients = np.zeros(phi.shape[1])
+        self.residual = np.full_like(self.x, 1e6 * (np.max(np.abs(self.x)) + 1.0))
         self._key = key
 
     def fun(self, theta):
