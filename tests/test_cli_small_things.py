@@ -211,8 +211,6 @@ def test_a_generic_material_word_in_a_file_names_the_file_and_the_entry(tmp_path
     assert data["material"]["E"] == 200e9
 
 
-@pytest.mark.xfail(strict=True, reason="mechanism/loader.py _material drops material()'s message and says "
-                   "'is not a preset' (change proposed to the lead)")
 def test_a_generic_material_word_in_a_file_lists_the_candidates(tmp_path, capsys):
     path = write(tmp_path, LEVER.replace('material = "7075"', 'material = "steel"'))
     refused(capsys, ["check", str(path)], "ambiguous", "'50CrV4 spring steel'")

@@ -407,7 +407,7 @@ RULES = [
     (lambda d: d["body"][1].pop("outline"), ["body 'lever' (body #2): a moving body without an outline needs "
                                              "mass, inertia and centroid"]),
     (lambda d: d.update(material={"name": "unobtainium"}),
-     ["[material]: name = 'unobtainium' is not a preset", "E, nu and rho must be given"]),
+     ["[material]: name = 'unobtainium' is not a preset", "give E, nu and rho (missing: E, nu, rho)"]),
     (lambda d: d.update(material={"name": "AISI 1045", "nu": 0.7}), ["[material]: nu = 0.7, must be < 0.5"]),
     (lambda d: d.update(lumped={"inertia": 1, "springs": [{"hinge": "H9", "coefficient": 1}]}),
      ["[lumped]: springs #1: hinge = 'H9' is not a hinge of this file"]),

@@ -173,4 +173,5 @@ def material(name: str, *, field: str = "material", other: str = "give its E, nu
         raise InputError(f"{field} = {name!r} is ambiguous: it names a family of alloys that differ in strength "
                          f"(and some in stiffness), not one alloy; name the alloy: {which} {candidates}; for "
                          f"another alloy {other}")
-    raise InputError(f"{field} = {name!r} is not a preset; presets are: {', '.join(PRESETS)}")
+    raise InputError(f"{field} = {name!r} is not a preset; presets are: {', '.join(PRESETS)}; for another "
+                     f"material {other}")

@@ -349,18 +349,16 @@ def _messages(error: ValidationError, data: Mapping) -> list[str]:
 def _material(entry: schema.MaterialEntry) -> tuple[Material | None, list[str]]:
     overrides = {k: getattr(entry, k) for k in ("E", "nu", "rho", "yield_strength")
                  if getattr(entry, k) is not None}
-    base = None
+    base, why = None, "E, nu and rho must be given"
     if entry.name is not None:
         try:
-            base = material(entry.name)
-        except InputError:
-            base = None
+            base = material(entry.name, field="name", other="give E, nu and rho")
+        except InputError as error:
+            why = str(error)  # not a preset, or a word for a family ("steel"): it lists the presets that fit
     if base is None:
         missing = [k for k in ("E", "nu", "rho") if k not in overrides]
         if missing:
-            what = (f"name = {entry.name!r} is not a preset ({', '.join(PRESETS)}), so " if entry.name
-                    else "")
-            return None, [f"[material]: {what}E, nu and rho must be given; missing: {', '.join(missing)}"]
+            return None, [f"[material]: {why} (missing: {', '.join(missing)})"]
         name = entry.name or "custom"
         source = entry.source or "given in the mechanism file"
         try:
