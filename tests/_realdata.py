@@ -18,12 +18,8 @@ DATA_ROOT = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def shared_data(name: str) -> Path:
-    """The path of ``DATA_ROOT / name`` (a file or a folder); skip the calling test if absent (fail under CI=true).
-
-    Examples
-    --------
-    >>> folder = shared_data("pyfrf-impacts")  # doctest: +SKIP
-    """
+    """The path of ``DATA_ROOT / name`` (a file or a folder, e.g. ``"pyfrf-impacts/measurements_1.npy"``); skip
+    the calling test if it is absent, fail it instead under ``CI=true``."""
     path = DATA_ROOT / name
     if path.exists():
         return path
