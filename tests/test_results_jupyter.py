@@ -378,3 +378,16 @@ def test_time_and_frequency_plots_keep_legends_off_the_data(prb_model):
     fig.canvas.draw()
     legend = fig.axes[0].get_legend()
     assert legend.get_window_extent().x0 >= fig.axes[0].get_window_extent().x1 - 1
+
+
+def test_the_repr_quoted_in_the_docs_is_what_lever_1_3_prints():
+    """docs/prb.md quotes the summary of the Quick use's modes: it fails here when the numbers drift."""
+    from pathlib import Path
+
+    from flexdyn.mechanism import load_example
+
+    docs = (Path(__file__).resolve().parents[1] / "docs" / "prb.md").read_text()
+    quoted = [line.split("# ", 1)[1].strip() for line in docs.splitlines() if line.startswith("modes  ")
+              or line.startswith("                           #   mode 1")]
+    text = repr(prb.modal(prb.build(load_example("lever-1-3"), hinge_model="prb"))).splitlines()
+    assert quoted == [text[0], text[1].strip()]
