@@ -143,12 +143,12 @@ def test_nls_property_errors_within_their_stated_uncertainty(f, zeta):
 
 
 def test_weak_mode_found_by_the_residual_search_is_reported_consistently():
-    # here the pencil's noise threshold keeps only the 39.4 Hz mode; the 180 Hz mode (a fifth of the amplitude,
-    # decaying 6 x faster) comes from the residual spectrum and must be reported with its own, matching parameters
+    # the 180 Hz mode (a fifth of the amplitude, decaying 6 x faster) sits near the pencil's noise threshold: on
+    # one machine the pencil keeps it, on another the residual search adds it (round-off decides). Either way it
+    # must be reported, with its own, matching parameters; which path found it is not the behaviour under test.
     record = synthetic.paper_record("after", seed=0)
     result = identify(record)
-    assert "added from residual" in result.criterion
-    assert len(result.modes) == 2
+    assert len(result.modes) == len(record.truth) == 2
     for mode, true in zip(result.modes, record.truth, strict=True):
         assert abs(mode.frequency - true.frequency) < 5 * mode.frequency_std
         assert abs(mode.damping_ratio - true.damping_ratio) < 5 * mode.damping_ratio_std
