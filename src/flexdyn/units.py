@@ -90,9 +90,11 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
                 raise InputError(f"{name} is empty, expected a number with a unit like {unit:~}")
             try:
                 # A bare number is SI, whether it comes as a number (TOML) or as text (a command-line option).
-                return _finite(float(text), value, name)
+                bare = float(text)
             except ValueError:
-                pass
+                bare = None
+            if bare is not None:
+                return _finite(bare, value, name)
             try:
                 quantity = ureg.Quantity(text)
             except Exception as error:  # pint raises several unrelated types for bad text
