@@ -391,3 +391,14 @@ def test_the_repr_quoted_in_the_docs_is_what_lever_1_3_prints():
               or line.startswith("                           #   mode 1")]
     text = repr(prb.modal(prb.build(load_example("lever-1-3"), hinge_model="prb"))).splitlines()
     assert quoted == [text[0], text[1].strip()]
+
+
+def test_plot_shape_of_a_3d_model_says_where_to_look():
+    """3D shapes go to ParaView; plot_shape says so instead of failing inside matplotlib."""
+    from types import SimpleNamespace
+
+    solid = SimpleNamespace(mesh=SimpleNamespace(cell_type="tetra10", mechanism=None), expand=None, ndof=6,
+                            idealization="3d")
+    r = ModalResult(np.array([100.0]), np.zeros(1), np.ones((6, 1)), model="fem", source_model=solid)
+    with pytest.raises(InputError, match=r"3d model \(tetra10 mesh\).*write_vtu"):
+        r.plot_shape(1)
