@@ -27,7 +27,13 @@ def extrude(fmesh: FEMesh, thickness: float | None = None,
 
 
 def extrude_geometry(gmsh, mech, built: dict) -> dict:
-    """Extrude the classified 2D surfaces along z by the plate thickness; embed the mass points at z = b/2."""
+    """Extrude the classified 2D surfaces along z by the plate thickness; mass points on the mid-plane z = b/2.
+
+    The points go into the same OCC fragment as the volumes, which makes each one a vertex of the solid wherever
+    it lies: inside a volume, on a face (a port on the outline edge), on an edge (a port at an outline corner).
+    Embedding them afterwards needs the host entity, and gmsh's closest point is on the untrimmed surface: a port
+    at (-30, -5) mm was embedded in the plane x = -30 of another body's face, 50 mm away, and folded its mesh.
+    """
     occ = gmsh.model.occ
     b = float(mech.thickness)
     surfaces = sorted(built["region_of"])
@@ -36,38 +42,31 @@ def extrude_geometry(gmsh, mech, built: dict) -> dict:
     if len(volumes) != len(surfaces):
         raise InputError("3D extrusion: the part could not be extruded")
     occ.synchronize()
-    # extruded neighbours do not share their side faces yet: fragment makes the solid conformal
-    _, children = occ.fragment([(3, v) for v in volumes], [])
-    occ.synchronize()
-    region_of = {}
-    for s, kids in zip(surfaces, children, strict=True):
-        for d, t in kids:
-            if d == 3:
-                region_of[t] = built["region_of"][s]
-    point_entities: dict[str, int] = {}
+    names, point_tags = [], []
     placed: dict[tuple[float, float], int] = {}
     for name, xy in built["points"].items():
         xyz = [float(xy[0]), float(xy[1]), b / 2]
-        key = (round(xyz[0] / b, 9), round(xyz[1] / b, 9))
-        if key in placed:  # a sensor sits on its port: one node for both
-            point_entities[name] = placed[key]
-            continue
-        tag = occ.addPoint(*xyz)
-        placed[key] = tag
-        occ.synchronize()
-        host = None
-        for _, face in gmsh.model.getEntities(2):
-            closest, _ = gmsh.model.getClosestPoint(2, face, xyz)
-            if sum((closest[i] - xyz[i]) ** 2 for i in range(3)) < (1e-9 * b) ** 2:
-                host = (2, face)
-                break
-        if host is None:
-            for vol in region_of:
-                if gmsh.model.isInside(3, vol, xyz):
-                    host = (3, vol)
-                    break
-        if host is None:
+        if not any(gmsh.model.isInside(3, v, xyz) for v in volumes):  # the boundary counts as inside
             raise InputError(f"'{name}': point ({xy[0] * 1e3:.4g}, {xy[1] * 1e3:.4g}) mm lies outside the part")
-        gmsh.model.mesh.embed(0, [tag], host[0], host[1])
-        point_entities[name] = tag
+        key = (round(xyz[0] / b, 9), round(xyz[1] / b, 9))
+        if key not in placed:  # a sensor sits on its port: one vertex for both
+            placed[key] = occ.addPoint(*xyz)
+        names.append(name)
+        point_tags.append(placed[key])
+    unique = list(dict.fromkeys(point_tags))
+    # extruded neighbours do not share their side faces yet: fragment makes the solid conformal
+    _, children = occ.fragment([(3, v) for v in volumes] + [(0, p) for p in unique], [])
+    occ.synchronize()
+    region_of = {}
+    for s, kids in zip(surfaces, children[: len(volumes)], strict=True):
+        for d, t in kids:
+            if d == 3:
+                region_of[t] = built["region_of"][s]
+    vertex = {}
+    for p, kids in zip(unique, children[len(volumes):], strict=True):
+        tags = [t for d, t in kids if d == 0]
+        if not tags:
+            raise InputError("3D extrusion: a port, sensor or point mass could not be placed in the solid")
+        vertex[p] = tags[0]
+    point_entities = {name: vertex[p] for name, p in zip(names, point_tags, strict=True)}
     return {"region_of": region_of, "point_entities": point_entities, "points": built["points"]}
