@@ -199,6 +199,10 @@ class ModalResult:
     source_model : LinearModel or FEModel, optional
         The model the shapes belong to (set by :func:`flexdyn.prb.modal` and :func:`flexdyn.fem.modal`), for
         :meth:`plot_shape`; not in the repr, comparisons or JSON.
+    kinds : tuple of str
+        Per mode, what it is: "in-plane", "out-of-plane" (bending) or "torsion" (set by :func:`flexdyn.fem.modal`
+        from the kinetic energy in the in-plane DOFs and the hinges' twist; every mode of a planar model is
+        in-plane); empty when unknown.
 
     Examples
     --------
@@ -220,6 +224,7 @@ class ModalResult:
     assumptions: tuple[str, ...] = ()
     details: dict[str, Any] = field(default_factory=dict)
     source_model: Any = field(default=None, repr=False, compare=False, metadata=_NOT_JSON)
+    kinds: tuple[str, ...] = ()
 
     @property
     def omega(self) -> np.ndarray:
@@ -238,6 +243,8 @@ class ModalResult:
         rows = []
         for i, (f, z) in enumerate(zip(self.frequencies, self.damping_ratios, strict=True)):
             row = {"mode": i + 1, "frequency": float(f), "damping_ratio": float(z)}
+            if i < len(self.kinds):
+                row["kind"] = self.kinds[i]
             for port, mass in self.effective_mass.items():
                 row[f"effective_mass[{port}]"] = float(mass[i])
             rows.append(row)
