@@ -18,7 +18,6 @@ Examples
 
 from __future__ import annotations
 
-import contextlib
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -153,13 +152,15 @@ def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | No
                 from .solid import extrude_geometry
 
                 built = extrude_geometry(gmsh, mech, built)
-            report("mesh", None)
-            _size_field(gmsh, zones, elements_across_neck, body_size, grading)
-            gmsh.option.setNumber("Mesh.Algorithm", algorithm)
+            report("mesh", 0.0)
             gmsh.option.setNumber("Mesh.ElementOrder", 2)
             gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)
-            with contextlib.redirect_stdout(None):
-                gmsh.model.mesh.generate(dim)
+            from .solid import generate
+
+            def set_sizes(scale: float) -> None:
+                _size_field(gmsh, zones, elements_across_neck / scale, body_size * scale, grading)
+
+            retried = generate(gmsh, mech, zones, built, dim, algorithm, set_sizes, report)
             result = _extract(gmsh, mech, zones, built, dim)
             report("mesh", 1.0)
         finally:
@@ -170,6 +171,8 @@ def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | No
         f"contours), {elements_across_neck:g} elements across every neck, body element size "
         f"{body_size * 1e3:.3g} mm",
     )
+    if retried:
+        assumptions += (f"mesh: gmsh failed first ({'; '.join(retried)}); the next option worked",)
     if any(pm.inertia > 0 for pm in mech.point_masses):
         assumptions += ("point masses are lumped at their points; their own rotational inertia is neglected",)
     return FEMesh(result["nodes"], result["cells"], "triangle6" if dim == 2 else "tetra10", result["region"],

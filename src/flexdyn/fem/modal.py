@@ -28,7 +28,10 @@ from ..errors import InputError
 from ..results import ModalResult
 from .assembly import FEModel
 
-__all__ = ["factorize", "modal", "solver_name"]
+__all__ = ["MODE_KINDS", "factorize", "modal", "mode_kinds", "solver_name"]
+
+#: the labels of :func:`mode_kinds`
+MODE_KINDS = ("in-plane", "out-of-plane", "torsion")
 
 
 def solver_name(solver: str = "auto") -> str:
@@ -62,7 +65,12 @@ def factorize(A: sp.spmatrix, solver: str = "auto") -> Callable[[np.ndarray], np
     # A is symmetric, so the CSC view of a CSR A is its transpose, i.e. A itself: no copy of the matrix
     csc = A.T if A.format == "csr" else sp.csc_matrix(A)
     lu = sla.splu(csc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    return lu.solve
+
+    def solve(b):
+        return lu.solve(b)
+
+    solve.fill = int(lu.L.nnz + lu.U.nnz)  # entries of the factor: what the memory estimate is calibrated on
+    return solve
 
 
 def modal(model: FEModel, n: int = 6, solver: str = "auto",
@@ -89,13 +97,24 @@ def modal(model: FEModel, n: int = 6, solver: str = "auto",
     if not 1 <= n < model.ndof - 1:
         raise InputError(f"modes = {n}: must be between 1 and {model.ndof - 2}")
     report = progress or (lambda stage, fraction: None)
-    report("eigen-solve", None)
+    report("eigen-solve", 0.0)
     name = solver_name(solver)
     solve = factorize(model.K_free, name)
     ndof = model.ndof
-    op = sla.LinearOperator((ndof, ndof), matvec=solve, dtype=float)
+    ncv = min(ndof, max(2 * n + 1, 20))
+    calls = [0]
+
+    def counted(b):
+        # Lanczos needs about ncv to 3 ncv solves: a progress fraction from the count (capped below 1)
+        calls[0] += 1
+        if calls[0] % 5 == 0:
+            report("eigen-solve", 0.3 + 0.65 * min(1.0, calls[0] / (2 * ncv)))
+        return solve(b)
+
+    report("eigen-solve", 0.3)  # the factorisation is done
+    op = sla.LinearOperator((ndof, ndof), matvec=counted, dtype=float)
     v0 = np.ones(ndof)  # deterministic start: the same modes, in the same sign, on every run
-    lam, vec = sla.eigsh(model.K_free, k=n, M=model.M_free, sigma=0.0, which="LM", OPinv=op, v0=v0)
+    lam, vec = sla.eigsh(model.K_free, k=n, M=model.M_free, sigma=0.0, which="LM", OPinv=op, v0=v0, ncv=ncv)
     report("eigen-solve", 1.0)
     order = np.argsort(lam)
     lam, vec = lam[order], vec[:, order]
@@ -103,6 +122,14 @@ def modal(model: FEModel, n: int = 6, solver: str = "auto",
     vec = vec / norms
     freqs = np.sqrt(np.clip(lam, 0.0, None)) / (2 * np.pi)
     port_shapes, effective = _port_quantities(model, vec)
+    kinds, shares = mode_kinds(model, vec)
+    assumptions = (*model.assumptions, f"modal: shift-invert Lanczos (eigsh), {name} factorisation")
+    if model.dim == 3:
+        assumptions += (KIND_RULE,)
+    details = {"ndof": ndof, "idealization": model.idealization, "solver": name, "eigenvalues": lam,
+               "n_nodes": model.mesh.nodes.shape[0], "solves": calls[0], "in_plane_share": shares}
+    if getattr(solve, "fill", None) is not None:
+        details["factor_nnz"] = solve.fill
     return ModalResult(
         frequencies=freqs,
         damping_ratios=_damping_ratios(model, freqs),
@@ -110,11 +137,75 @@ def modal(model: FEModel, n: int = 6, solver: str = "auto",
         port_shapes=port_shapes,
         effective_mass=effective,
         model="fem",
-        assumptions=(*model.assumptions, f"modal: shift-invert Lanczos (eigsh), {name} factorisation"),
-        details={"ndof": ndof, "idealization": model.idealization, "solver": name,
-                 "eigenvalues": lam, "n_nodes": model.mesh.nodes.shape[0]},
+        assumptions=assumptions,
+        details=details,
         source_model=model,
+        kinds=kinds,
     )
+
+
+KIND_RULE = ("mode kind (3D): in-plane when the x and y DOFs hold at least half of the mode's kinetic energy; "
+             "otherwise torsion when the hinges' end sections twist about the neck axes more than they tilt "
+             "about the in-plane normals (sum of squared relative rotations over the hinges), else out-of-plane "
+             "(bending)")
+
+
+def mode_kinds(model: FEModel, vec: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
+    """The kind of every mode ("in-plane", "out-of-plane" or "torsion") and its in-plane kinetic energy share.
+
+    The consistent mass matrix does not couple the x, y and z components (it is the scalar mass on each, plus
+    lumped masses in every direction), so a mass-normalised mode's kinetic energy splits exactly into
+    component shares: ``sum over the x and y DOFs of phi_i (M phi)_i`` is the in-plane share (1 in 2D). For an
+    out-of-plane mode, the rigid motion of the cut at each end of every hinge zone is fitted (least squares) and
+    the relative rotation of the two cuts split into the twist about the neck axis and the tilt about the
+    in-plane normal: torsion when the twists dominate.
+    """
+    vec = np.asarray(vec, dtype=float)
+    if model.dim == 2:
+        return ("in-plane",) * vec.shape[1], np.ones(vec.shape[1])
+    component = model.free % model.dim
+    energy = vec * (model.M_free @ vec)
+    in_plane = energy[component < 2].sum(axis=0) / energy.sum(axis=0)
+    kinds = []
+    for k in range(vec.shape[1]):
+        if in_plane[k] >= 0.5:
+            kinds.append("in-plane")
+            continue
+        twist, tilt = _hinge_rotations(model, vec[:, k])
+        kinds.append("torsion" if twist > tilt else "out-of-plane")
+    return tuple(kinds), in_plane
+
+
+def _hinge_rotations(model: FEModel, u_free: np.ndarray) -> tuple[float, float]:
+    """Sums over the hinges of the squared twist (about the neck axis) and tilt (about the in-plane normal) of
+    the relative rotation of the two end cuts, rad^2."""
+    u = model.expand(u_free)
+    nodes = model.mesh.nodes
+    mech = model.mesh.mechanism
+    axes = {h.name: float(h.axis) for h in mech.hinges} if mech is not None else {}
+    twist = tilt = 0.0
+    for name, (left, right) in model.mesh.hinge_sections.items():
+        if len(left) < 3 or len(right) < 3 or name not in axes:
+            continue
+        d = _section_rotation(nodes[right], u[right]) - _section_rotation(nodes[left], u[left])
+        c, s = np.cos(axes[name]), np.sin(axes[name])
+        twist += float(d[0] * c + d[1] * s) ** 2
+        tilt += float(-d[0] * s + d[1] * c) ** 2
+    return twist, tilt
+
+
+def _section_rotation(x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Rotation vector w of the least-squares rigid motion u = t + w x (x - c) of a set of points (k, 3)."""
+    r = x - x.mean(axis=0)
+    A = np.zeros((3 * len(x), 6))
+    for i in range(3):
+        A[i::3, i] = 1.0
+    # w x r = (w_y r_z - w_z r_y, w_z r_x - w_x r_z, w_x r_y - w_y r_x)
+    A[0::3, 4], A[0::3, 5] = r[:, 2], -r[:, 1]
+    A[1::3, 3], A[1::3, 5] = -r[:, 2], r[:, 0]
+    A[2::3, 3], A[2::3, 4] = r[:, 1], -r[:, 0]
+    sol, *_ = np.linalg.lstsq(A, u.reshape(-1), rcond=None)
+    return sol[3:]
 
 
 def _port_quantities(model: FEModel, vec: np.ndarray):

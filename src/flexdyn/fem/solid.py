@@ -7,12 +7,18 @@ neck is resolved through the width as well (the DOF count grows accordingly).
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 from collections.abc import Callable
+
+import numpy as np
 
 from ..errors import InputError
 from .mesh import FEMesh, mesh
 
-__all__ = ["extrude", "extrude_geometry"]
+__all__ = ["RETRIES_2D", "RETRIES_3D", "extrude", "extrude_geometry", "failure_feature", "generate",
+           "quiet_stdout"]
 
 
 def extrude(fmesh: FEMesh, thickness: float | None = None,
@@ -70,3 +76,150 @@ def extrude_geometry(gmsh, mech, built: dict) -> dict:
         vertex[p] = tags[0]
     point_entities = {name: vertex[p] for name, p in zip(names, point_tags, strict=True)}
     return {"region_of": region_of, "point_entities": point_entities, "points": built["points"]}
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# meshing with retries, failures named in the description's terms
+
+#: what is tried, in order, when gmsh fails: (2D algorithm, 3D algorithm, size scale, extra options). Delaunay
+#: first (the most robust boundary recovery), then Frontal and HXT in 3D, then Delaunay in 2D with the facet
+#: overlap test relaxed, then a size field 5 % finer (moves every node, which is usually enough for a mesher
+#: caught by a near-degenerate configuration)
+RETRIES_3D = ((None, 1, 1.0, {}), (None, 4, 1.0, {}), (None, 10, 1.0, {}),
+              (5, 1, 1.0, {"Mesh.AngleToleranceFacetOverlap": 0.01}), (None, 1, 0.95, {}))
+RETRIES_2D = ((None, 1, 1.0, {}), (5, 1, 1.0, {}), (1, 1, 1.0, {}), (None, 1, 0.95, {}))
+
+
+@contextlib.contextmanager
+def quiet_stdout():
+    """Standard output (file descriptor 1) to /dev/null: gmsh's HXT prints debugging lines straight to it,
+    which would corrupt ``--json``."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def generate(gmsh, mech, zones, built: dict, dim: int, algorithm: int, set_sizes: Callable[[float], None],
+             report: Callable[[str, float | None], None]) -> list[str]:
+    """Mesh the model (``dim`` 2 or 3), retrying with other algorithms and sizes where gmsh fails.
+
+    ``set_sizes(scale)`` installs the size field scaled by ``scale``. A mesh counts as made when gmsh returns
+    and the elements fill the part's volume (or area) with positive orientation. Returns what was tried before
+    the attempt that worked; raises InputError naming the feature of the description nearest to the entity
+    gmsh failed on, with its message, when every attempt fails.
+    """
+    failures: list[str] = []
+    errors: list[tuple[str, str]] = []
+    for alg2, alg3, scale, extra in (RETRIES_3D if dim == 3 else RETRIES_2D):
+        gmsh.model.mesh.clear()
+        gmsh.option.setNumber("Mesh.Algorithm", alg2 or algorithm)
+        gmsh.option.setNumber("Mesh.Algorithm3D", alg3)
+        gmsh.option.setNumber("Mesh.AngleToleranceFacetOverlap", extra.get("Mesh.AngleToleranceFacetOverlap", 0.1))
+        set_sizes(scale)
+        label = f"2D algorithm {alg2 or algorithm}" + (f", 3D algorithm {alg3}" if dim == 3 else "") + \
+            (f", sizes x {scale:g}" if scale != 1 else "")
+        try:
+            with quiet_stdout():
+                for d in range(1, dim + 1):
+                    gmsh.model.mesh.generate(d)
+                    report("mesh", 0.9 * d / dim)
+            problem = _mesh_defect(gmsh, dim)
+        except Exception as error:  # gmsh raises a bare Exception with its log text
+            problem = str(error).strip() or "gmsh failed"
+        if problem is None:
+            return failures
+        failures.append(f"{label}: {problem}")
+        errors.append((label, problem))
+    gmsh.model.mesh.clear()
+    where = failure_feature(gmsh, mech, zones, built, errors[0][1])
+    raise InputError(f"{mech.source or mech.name}: gmsh could not mesh the part {where}: {errors[0][1]} "
+                     f"(tried {len(errors)} ways: {'; '.join(label for label, _ in errors)}). Change that "
+                     "feature a little (move it away from the corner or edge it nearly touches), try other "
+                     "--elements-across-neck, or a 2D idealisation")
+
+
+def _mesh_defect(gmsh, dim: int) -> str | None:
+    """None if the elements of dimension ``dim`` are positively oriented and fill the part, else what is wrong."""
+    total, expected = 0.0, 0.0
+    etype = 11 if dim == 3 else 9
+    for _, tag in gmsh.model.getEntities(dim):
+        expected += gmsh.model.occ.getMass(dim, tag)
+    tags, coords, _ = gmsh.model.mesh.getNodes()
+    order = np.argsort(tags)
+    xyz = coords.reshape(-1, 3)[order]
+    for _, tag in gmsh.model.getEntities(dim):
+        types, _, conn = gmsh.model.mesh.getElements(dim, tag)
+        for ty, c in zip(types, conn, strict=True):
+            if ty != etype:
+                continue
+            nper = 10 if dim == 3 else 6
+            corners = np.searchsorted(tags[order], c.reshape(-1, nper)[:, : dim + 1])
+            p = xyz[corners]
+            if dim == 3:
+                size = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), p[:, 3] - p[:, 0]) / 6
+                if np.any(size <= 0):
+                    return f"{int(np.sum(size <= 0))} inverted tetrahedra"
+            else:
+                e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+                size = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+            total += float(size.sum())
+    if expected > 0 and abs(total - expected) > 0.01 * expected:  # straight-sided corners: O(h^2) on the arcs
+        return f"the elements fill {total / expected:.3f} of the part"
+    return None
+
+
+def failure_feature(gmsh, mech, zones, built: dict, message: str) -> str:
+    """"near hinge 'H1' (at (3, 40) mm)": the hinge, body or point nearest to the entity named in a gmsh error."""
+    import re
+
+    found = re.search(r"(point|curve|surface|volume)\s+(\d+)", message, flags=re.IGNORECASE)
+    if found is None:
+        return "(gmsh named no entity)"
+    dim = {"point": 0, "curve": 1, "surface": 2, "volume": 3}[found.group(1).lower()]
+    try:
+        box = gmsh.model.getBoundingBox(dim, int(found.group(2)))
+    except Exception:  # the entity is gone
+        return f"({found.group(0)} of gmsh's model)"
+    centre = np.array([(box[0] + box[3]) / 2, (box[1] + box[4]) / 2])
+    candidates = []  # (distance, rank, text): points first, then hinges, then bodies, on ties
+    for name, xy in built.get("points", {}).items():
+        candidates.append((float(np.hypot(*(centre - xy))), 0, f"point '{name}'", xy))
+    for zone in zones:
+        loc = geo_local(zone, centre)
+        d = max(abs(loc[0]) - zone.length / 2 - zone.strip, 0.0) + max(abs(loc[1]) - zone.height / 2, 0.0)
+        candidates.append((d, 1, f"hinge '{zone.name}'", zone.at))
+    for body in mech.bodies:
+        if body.outline is not None:
+            candidates.append((_polygon_distance(np.asarray(body.outline), centre), 2, f"body '{body.name}'",
+                               centre))
+    if not candidates:
+        return ""
+    tol = 1e-6 * max(float(np.ptp(np.vstack([b.outline for b in mech.bodies if b.outline is not None]), axis=0)
+                           .max()), 1e-12)
+    best = min(candidates, key=lambda c: (c[0] if c[0] > tol else 0.0, c[1]))
+    xy = np.asarray(best[3]) * 1e3
+    return f"near {best[2]} (at ({xy[0]:.4g}, {xy[1]:.4g}) mm)"
+
+
+def geo_local(zone, xy) -> np.ndarray:
+    from .geometry import local_coordinates
+
+    return local_coordinates(zone, np.asarray(xy, dtype=float))[0]
+
+
+def _polygon_distance(outline: np.ndarray, p: np.ndarray) -> float:
+    """Distance from p to a polygon (0 inside)."""
+    from matplotlib.path import Path
+
+    if Path(outline).contains_point(p):
+        return 0.0
+    a, b = outline, np.roll(outline, -1, axis=0)
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0, 1)
+    return float(np.min(np.hypot(*(a + t[:, None] * ab - p).T)))
