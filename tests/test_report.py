@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _figures import checking_figures, doubled, figure_problems
 
 from flexdyn.cli import main
 from flexdyn.report import HtmlDocument, format_number, jsonable, versions
@@ -50,23 +51,56 @@ def report_dir(tmp_path_factory):
     np.savetxt(csv, np.column_stack([record.time, record.signal]), delimiter=",",
                header="time [s],acceleration [m/s^2]", comments="")
     out = folder / "out"
-    status = main(["report", "single-hinge-lever", "--measured", str(csv), "--out", str(out),
-                   "--elements-across-neck", "2", "--duration", "0.42", "--coarse-step", "1e-3"])
+    with checking_figures() as found:
+        status = main(["report", "single-hinge-lever", "--measured", str(csv), "--out", str(out),
+                       "--elements-across-neck", "2", "--duration", "0.42", "--coarse-step", "1e-3"])
     assert status == 0
+    FIGURES.update(found)
     return out
+
+
+#: the figures `report_dir` rendered, with their problems (tests/_figures.py)
+FIGURES: dict[str, list[str]] = {}
+
+
+def test_every_report_figure_has_units_and_clean_titles(report_dir):
+    assert len(FIGURES) >= 8  # mechanism, hinges, frequencies, PRB and FE shapes, velocity, errors, record
+    problems = [p for found in FIGURES.values() for p in found]
+    assert problems == []
+
+
+def test_the_figure_checks_can_fail():
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(layout="constrained")
+    ax.plot([0, 1], [0, 1])
+    ax.set_xlabel("time")
+    ax.set_ylabel("velocity (mm/s)")
+    ax.set_title("free decay of the output output port")
+    found = figure_problems(fig, "bad")
+    plt.close(fig)
+    assert any("x axis labelled 'time'" in p for p in found)
+    assert any("repeats 'output output'" in p for p in found)
+    assert not any("y axis" in p for p in found)
+    assert doubled("FE: FE transient: FE transient: modal superposition") == "FE transient: FE transient:"
+    assert doubled("mode 1: 80.064 Hz") is None
 
 
 def test_report_is_self_contained_and_complete(report_dir):
     html = (report_dir / "report.html").read_text()
     # no network needed: every image is a data: URI, no external script, style sheet or font
     sources = re.findall(r"<img[^>]*src='([^']*)'", html)
-    assert len(sources) >= 7 and all(s.startswith("data:image/png;base64,") for s in sources)
+    assert len(sources) >= 7 and all(s.startswith("data:image/svg+xml;base64,") for s in sources)
     assert not re.search(r"(src|href)=['\"]https?://", html)
     assert "<link" not in html and "@import" not in html
-    # every embedded PNG decodes to a PNG (signature) of a real size
+    # every embedded SVG decodes to an SVG of a real size, the same bytes as figures/NAME.svg, with its PNG
+    figures = report_dir / "figures"
     for source in sources:
         data = base64.b64decode(source.split(",", 1)[1])
-        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000
+        assert data.startswith(b"<?xml") and b"<svg" in data[:1000] and len(data) > 5000
+        assert any(data == svg.read_bytes() for svg in figures.glob("*.svg"))
+    for svg in figures.glob("*.svg"):
+        assert svg.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for heading in ("The mechanism", "Hinge stiffness by every model", "Natural frequencies and mode shapes",
                     "Damped free responses", "Dynamic comparison per period", "Identification from measurement",
                     "Every assumption", "Versions"):
@@ -132,7 +166,7 @@ def test_a_broken_image_is_detected_by_the_render_check(tmp_path):
     ax.plot([0, 1], [0, 1])
     section.figure(fig, "good", "a line")
     bad = section.figure(plt.subplots()[0], "bad", "corrupted")
-    bad.png = b"not a png"
+    bad.svg = b"not an svg"
     path = doc.write(tmp_path)
     dom = run_chromium(["--virtual-time-budget=5000", "--dump-dom", path.resolve().as_uri()])
     attributes = dict(re.findall(r'([\w-]+)="([^"]*)"', re.search(r"<body([^>]*)>", dom.stdout).group(1)))
@@ -170,3 +204,122 @@ def test_a_missing_browser_fails_on_ci_and_skips_elsewhere(tmp_path):
         chromium(**nowhere, environ={"CI": "true"})
     with pytest.raises(pytest.skip.Exception):
         chromium(**nowhere, environ={})
+
+
+# ------------------------------------------------------------------------------------------- figure content
+def test_hinge_stiffness_is_drawn_as_percent_from_quadrature():
+    import matplotlib.pyplot as plt
+
+    from flexdyn.report.figures import hinge_stiffness_figure
+
+    # two hinges of the same geometry (one marker for both) and one other: deviations by hand
+    table = {"A": {"quadrature": 20.0, "m1": 21.0, "m2": 19.5}, "B": {"quadrature": 20.0, "m1": 21.0, "m2": 19.5},
+             "C": {"quadrature": 10.0, "m1": 10.0, "m2": 9.0}}
+    fig = hinge_stiffness_figure(table)
+    ax = fig.axes[0]
+    points = {line.get_label(): list(line.get_xdata()) for line in ax.get_lines() if line.get_marker() == "o"}
+    plt.close(fig)
+    assert points == {"A, B: quadrature 20 N m/rad": pytest.approx([5.0, -2.5], abs=1e-12),
+                      "C: quadrature 10 N m/rad": pytest.approx([0.0, -10.0], abs=1e-12)}
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["m1", "m2"]  # quadrature is the zero line
+    assert not [p for p in ax.patches if p.get_width() > 0]  # no bars
+
+
+def test_frequencies_are_dots_with_their_values_not_bars():
+    import matplotlib.pyplot as plt
+
+    from flexdyn.compare.modes import compare_modes
+    from flexdyn.report.figures import frequency_figure
+    from flexdyn.results import ModalResult
+
+    table = compare_modes({"prb": ModalResult(np.array([82.111, 7098.2]), np.zeros(2), model="prb"),
+                           "fem": ModalResult(np.array([80.064, 5372.9]), np.zeros(2), model="fem")})
+    fig = frequency_figure(table)
+    ax = fig.axes[0]
+    texts = [t.get_text() for t in ax.texts]
+    assert ax.get_xscale() == "log" and not ax.patches
+    # values and differences written by the dots: (82.111 - 80.064) / 80.064 = +2.557 %
+    assert "82.111 Hz (+2.56 %)" in texts and "80.064 Hz" in texts and "7098.2 Hz (+32.11 %)" in texts
+    assert figure_problems(fig) == []
+    plt.close(fig)
+
+
+def test_the_actuator_is_drawn_at_its_port_along_its_direction():
+    import matplotlib.pyplot as plt
+
+    from flexdyn.mechanism import load
+    from flexdyn.report.figures import mechanism_figure
+
+    mech = load(Path(__file__).parent / "mechanisms" / "piezo-amplifier-1-5.toml")
+    actuator = mech.actuators[0]
+    port = next(p for p in mech.ports if p.name == actuator.port)
+    fig = mechanism_figure(mech)
+    ax = fig.axes[0]
+    spring = max((line for line in ax.get_lines() if line.get_color() == "#6c3483"), key=lambda l: len(l.get_xdata()))
+    xy = np.column_stack([spring.get_xdata(), spring.get_ydata()])
+    at = np.asarray(port.at) * 1e3
+    assert np.allclose(xy[-1], at)  # it pushes on the port
+    lead = (xy[0] - xy[-1]) / np.hypot(*(xy[0] - xy[-1]))
+    assert np.allclose(lead, -np.asarray(port.direction), atol=1e-9)  # from behind, along the direction
+    assert any(t.get_text().startswith(f"{actuator.name}: k = ") for t in ax.texts)
+    assert figure_problems(fig) == []
+    plt.close(fig)
+
+
+def test_labels_of_a_crowded_drawing_do_not_overlap():
+    import matplotlib.pyplot as plt
+
+    from flexdyn.mechanism import load_example
+    from flexdyn.report.figures import mechanism_figure
+
+    fig = mechanism_figure(load_example("lever-1-3"))
+    renderer = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in fig.axes[0].texts if t.get_text()]
+    plt.close(fig)
+    assert len(boxes) >= 10  # 6 bodies, 4 hinges, 1 port
+    overlapping = [(i, j) for i in range(len(boxes)) for j in range(i) if boxes[i].overlaps(boxes[j])]
+    assert overlapping == []
+
+
+class _Decay:
+    """The part of a DynamicComparison the error figure reads: exact agreement (zero error) and an FE drift."""
+
+    count, zeta, label = 20, 0.01, "DOP853"
+    fem = object()
+
+    def time_errors(self, which):
+        return np.zeros(self.count) if which == "numerical" else 0.01 * np.arange(1, self.count + 1)
+
+    def velocity_errors(self, which):
+        return np.zeros(self.count) if which == "numerical" else np.full(self.count, 0.02)
+
+
+def test_error_figure_range_stops_at_round_off_and_legend_is_outside():
+    import matplotlib.pyplot as plt
+
+    from flexdyn.report.figures import period_error_figure
+
+    fig = period_error_figure([_Decay()])
+    for ax in fig.axes:
+        low, high = ax.get_ylim()
+        assert 1e-17 <= low <= 1e-16 and high <= 1.0  # not autoscaled to 1e-40, no empty decades on top
+        assert ax.get_legend() is None
+    assert len(fig.legends) == 1
+    assert figure_problems(fig) == []
+    plt.close(fig)
+
+
+def test_a_figure_is_laid_out_once_for_both_formats(monkeypatch):
+    import matplotlib.pyplot as plt
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    from flexdyn.report.figures import render, velocity_figure
+
+    runs = []
+    original = ConstrainedLayoutEngine.execute
+    monkeypatch.setattr(ConstrainedLayoutEngine, "execute", lambda self, fig: runs.append(1) or original(self, fig))
+    fig = velocity_figure({"zeta = 0.01": (np.linspace(0, 1, 50), np.sin(np.linspace(0, 20, 50)))})
+    svg, png = render(fig)
+    assert len(runs) == 1
+    assert svg.startswith(b"<?xml") and png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not plt.fignum_exists(fig.number)  # closed

@@ -122,13 +122,8 @@ def _print(result) -> None:
 def _write(result, folder: Path) -> list[str]:
     import csv
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from ..outputs import write_json
-    from ..report.figures import period_error_figure
+    from ..report.figures import frequency_figure, period_error_figure, save_figure
 
     written = ["comparison.json"]
     write_json(folder / "comparison.json", result.to_json())
@@ -140,14 +135,11 @@ def _write(result, folder: Path) -> list[str]:
             writer.writeheader()
             writer.writerows(rows)
         written.append("periods.csv")
-    figures = [(result.modes.plot().figure, "frequencies")]
+    figures = [(frequency_figure(result.modes), "frequencies")]
     if result.dynamics:
         figures.append((period_error_figure(result.dynamics), "period-errors"))
     for fig, name in figures:
-        for ext in ("png", "svg"):
-            fig.savefig(folder / f"{name}.{ext}", dpi=130)
-            written.append(f"{name}.{ext}")
-        plt.close(fig)
+        written += [path.name for path in save_figure(fig, folder / name)]  # one layout, SVG and PNG
     return written
 
 

@@ -2,12 +2,10 @@
 acceleration.
 
 Each figure has two panels: the lumped model as the paper states it (75.99 Hz, no sensor) and the
-accelerometer-
-loaded system (39.4 Hz, J_eff = 3.72 J_eq) whose frequency the paper measured. Both damping ratios start from
-the
-same release, the Table 5 initial condition of their panel (Y0 that gives the first velocity peak 44.79 mm/s
-at
-zeta_2). The velocity figure also marks the paper's printed Table 5 peaks (analytical model) at their times.
+accelerometer-loaded system (39.4 Hz, J_eff = 3.72 J_eq) whose frequency the paper measured. Both damping
+ratios start from the same release, the Table 5 initial condition of their panel (Y0 that gives the first
+velocity peak 44.79 mm/s at zeta_2). The velocity figure also marks the paper's printed Table 5 peaks
+(analytical model) at their times. One legend, below both panels, covers no data.
 """
 
 from __future__ import annotations
@@ -41,7 +39,7 @@ def response_figure(quantity: str, table5: Table5Recomputation, zetas: tuple[flo
 
     attribute, ylabel, scale = QUANTITIES[quantity]
     t = np.linspace(0.0, t_end, samples)  # >= 50 samples per period at 76 Hz
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True, layout="constrained")
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6.4), sharex=True, layout="constrained")
     for ax, (title, system) in zip(axes, _panels(table5), strict=True):
         for zeta, colour in zip(zetas, ("tab:blue", "tab:red"), strict=True):
             r = vib.free_response(t, system.omega_n, zeta, system.x0, system.v0)
@@ -52,7 +50,8 @@ def response_figure(quantity: str, table5: Table5Recomputation, zetas: tuple[flo
         ax.set_title(f"{title}; Y0 = {system.Y0 * 1e3:.4f} mm", fontsize=9)
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper right")
+    handles, labels = axes[-1].get_legend_handles_labels()  # the lower panel has every entry
+    fig.legend(handles, labels, fontsize=8, loc="outside lower center", ncols=3, frameon=False)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(f"Free vibration, {quantity} of the output (exact closed form, paper Eq. 15-17 corrected)",
                  fontsize=10)

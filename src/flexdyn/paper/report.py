@@ -165,11 +165,13 @@ class PaperReport:
                 f"{CITATION}\n\nFigures are in this folder as PNG and SVG; `paper.json` holds the numbers.")
         return head + "\n\n" + "\n\n".join(s.to_markdown() for s in self.sections) + "\n"
 
-    def write(self, folder: str | Path) -> list[Path]:
+    def write(self, folder: str | Path, rendered: dict[str, tuple[bytes, bytes]] | None = None) -> list[Path]:
         """Write figures (PNG and SVG), ``report.md`` and ``paper.json`` into ``folder``; returns the paths.
 
         ``folder`` should be a staging folder (see :func:`flexdyn.outputs.output_folder`) so that a failure
-        leaves nothing half-written.
+        leaves nothing half-written. ``rendered`` maps a figure's name to its ``(svg, png)`` bytes when the
+        caller has drawn it already (the HTML report): it is then written as it is, not drawn a second time.
+        Otherwise each figure is laid out once (constrained layout), the layout frozen, and both formats saved.
         """
         import matplotlib
 
@@ -177,11 +179,21 @@ class PaperReport:
         import matplotlib.pyplot as plt
 
         folder = Path(folder)
+        rendered = rendered or {}
         written = []
         for section in self.sections:
             for spec in section.figures:
+                svg_png = rendered.get(spec.name)
+                if svg_png is not None:
+                    for suffix, data in zip(("svg", "png"), svg_png, strict=True):
+                        path = folder / f"{spec.name}.{suffix}"
+                        path.write_bytes(data)
+                        written.append(path)
+                    continue
                 fig = spec.draw()
                 try:
+                    fig.draw_without_rendering()
+                    fig.set_layout_engine("none")  # the PNG and the SVG share one layout
                     for suffix in ("png", "svg"):
                         path = folder / f"{spec.name}.{suffix}"
                         fig.savefig(path, dpi=150)

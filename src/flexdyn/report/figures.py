@@ -1,6 +1,10 @@
 """Figures of the report: the mechanism with its hinges, mode shapes, hinge stiffness, damped responses.
 
-Every function takes results (numbers in, SI units) and returns a matplotlib Figure; nothing is written here.
+Every function takes results (numbers in, SI units) and returns a matplotlib Figure; nothing is drawn twice:
+:func:`render` lays a figure out once and gives its SVG and PNG from that one layout, :func:`save_figure`
+writes both. Conventions every figure follows (tested on the report's figures): constrained layout (no clipped
+title), every numeric axis labelled with its unit in brackets at the end ("x (mm)", "K (N m/rad)", "(1)" for a
+ratio), legends outside the data, lengths in mm.
 
 Examples
 --------
@@ -8,9 +12,15 @@ Examples
 >>> fig = velocity_figure({"zeta = 0.01": (np.linspace(0, 1, 50), np.sin(np.linspace(0, 20, 50)))})
 >>> len(fig.axes)
 1
+>>> svg, png = render(fig)
+>>> svg[:5] == b"<?xml" and png[:4] == b"\\x89PNG"
+True
 """
 
 from __future__ import annotations
+
+import io
+from pathlib import Path
 
 import matplotlib
 
@@ -20,17 +30,59 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 __all__ = [
+    "SOURCE_NAMES",
     "fem_mode_shape_figure",
+    "frequency_figure",
     "hinge_stiffness_figure",
     "identification_figure",
     "mechanism_figure",
     "period_error_figure",
     "prb_mode_shape_figure",
+    "render",
+    "save_figure",
     "velocity_error_figure",
     "velocity_figure",
 ]
 
 _MM = 1e3  # drawings in mm
+#: display names of the sources of a mode comparison (the keys of ``flexdyn compare --json``)
+SOURCE_NAMES = {"prb": "PRB (revolute + torsional spring)", "prb_compliance": "PRB (3-DOF compliance elements)",
+                "fem": "FE plane stress", "fem_plane_strain": "FE plane strain", "fem_3d": "FE 3D solid",
+                "measured": "measured"}
+_ACTUATOR = "#6c3483"
+
+
+def render(fig, dpi: int = 110) -> tuple[bytes, bytes]:
+    """SVG and PNG bytes of ``fig`` (or an Axes' figure), laid out once, then closed.
+
+    The layout engine (constrained layout) runs once; it is then frozen so that the PNG and the SVG show the
+    same placement and the second format costs no second layout.
+    """
+    fig = getattr(fig, "figure", fig)
+    try:
+        fig.draw_without_rendering()
+        fig.set_layout_engine("none")
+        svg, png = io.BytesIO(), io.BytesIO()
+        fig.savefig(svg, format="svg")
+        fig.savefig(png, format="png", dpi=dpi)
+    finally:
+        plt.close(fig)
+    return svg.getvalue(), png.getvalue()
+
+
+def save_figure(fig, stem: str | Path, dpi: int = 130) -> list[Path]:
+    """Write ``stem.svg`` and ``stem.png`` from one layout of ``fig`` (see :func:`render`); returns the paths."""
+    stem = Path(stem)
+    svg, png = render(fig, dpi=dpi)
+    paths = [stem.with_name(f"{stem.name}.svg"), stem.with_name(f"{stem.name}.png")]
+    paths[0].write_bytes(svg)
+    paths[1].write_bytes(png)
+    return paths
+
+
+def _hz(value: float) -> str:
+    """A frequency for a label: 5 significant figures, never an exponent below 1 MHz."""
+    return f"{value:.5g}" if value < 1e5 else f"{value:,.0f}"
 
 
 def _hinge_outline(hinge) -> np.ndarray | None:
@@ -57,13 +109,129 @@ def _extent(mechanism) -> float:
     return float(np.ptp(stacked, axis=0).max()) or 1.0
 
 
+def _aspect(mechanism) -> float:
+    """Height over width of the drawn outlines, bounded to [0.25, 1.5]."""
+    outlines = [np.asarray(b.outline) for b in mechanism.bodies if b.outline is not None]
+    span = np.ptp(np.vstack(outlines), axis=0) if outlines else np.array([1.0, 1.0])
+    return float(np.clip(span[1] / max(span[0], 1e-12), 0.25, 1.5))
+
+
+def _label_point(outline: np.ndarray) -> np.ndarray:
+    """A point inside a polygon (its centroid when inside, else shapely's point on the surface), m."""
+    try:
+        import shapely
+
+        polygon = shapely.Polygon(outline)
+        point = polygon.centroid if polygon.contains(polygon.centroid) else polygon.point_on_surface()
+        return np.array([point.x, point.y])
+    except Exception:  # a degenerate outline: its vertex mean
+        return np.asarray(outline, dtype=float).mean(axis=0)
+
+
+# candidate placements of a label around its point: offset (points) and alignment, tried in order
+_PLACES = ((5, 5, "left", "bottom"), (5, -5, "left", "top"), (-5, 5, "right", "bottom"),
+           (-5, -5, "right", "top"), (0, 9, "center", "bottom"), (0, -9, "center", "top"),
+           (9, 0, "left", "center"), (-9, 0, "right", "center"), (14, 14, "left", "bottom"),
+           (-14, -14, "right", "top"))
+_CENTRED = ((0, 0, "center", "center"), (0, 8, "center", "center"), (0, -8, "center", "center"))
+
+
+def _place_labels(ax, labels, obstacles=(), places=_PLACES) -> list:
+    """Annotate ``labels`` (text, xy in data units, style) where they overlap no other label.
+
+    ``obstacles`` are artists already drawn (labels, springs, arrows) that the labels must avoid. Each label
+    takes the first of ``places`` whose box stays inside the axes and overlaps neither an obstacle nor a label
+    placed before it (the first place when every one collides). Returns the annotations.
+    """
+    fig = ax.figure
+    fig.draw_without_rendering()  # the layout as it will be, so that boxes are measured where they will sit
+    renderer = fig.canvas.get_renderer()
+    frame = ax.get_window_extent(renderer)
+    taken = [a.get_window_extent(renderer).padded(1) for a in obstacles]
+    placed = []
+    for text, xy, style in labels:
+        best = None
+        for dx, dy, ha, va in places:
+            note = ax.annotate(text, xy, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va, **style)
+            box = note.get_window_extent(renderer).padded(1)
+            inside = frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1
+            if inside and not any(box.overlaps(other) for other in taken):
+                best = (note, box)
+                break
+            note.remove()
+        if best is None:
+            dx, dy, ha, va = places[0]
+            note = ax.annotate(text, xy, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va, **style)
+            best = (note, note.get_window_extent(renderer).padded(1))
+        taken.append(best[1])
+        placed.append(best[0])
+    return placed
+
+
+def _spring(start: np.ndarray, end: np.ndarray, width: float, turns: int = 5) -> np.ndarray:
+    """Points of a zigzag spring from ``start`` to ``end`` (straight leads at both ends), same units."""
+    axis = end - start
+    length = float(np.hypot(*axis)) or 1.0
+    along, across = axis / length, np.array([-axis[1], axis[0]]) / length
+    s = np.concatenate([[0.0, 0.2], 0.2 + 0.6 * (np.arange(1, 2 * turns) / (2 * turns)), [0.8, 1.0]])
+    offset = np.zeros_like(s)
+    offset[2:-2] = width * np.where(np.arange(2 * turns - 1) % 2 == 0, 1.0, -1.0)
+    return start + np.outer(s * length, along) + np.outer(offset, across)
+
+
+def _draw_actuators(ax, mechanism, size: float) -> tuple[list, list]:
+    """Each actuator as a spring along its port's direction, pushing on the port from a grounded end (mm).
+
+    Returns the labels to place (name, stiffness and moving mass) and the drawn lines (for labels to avoid).
+    """
+    ports = {p.name: p for p in mechanism.ports}
+    labels, drawn = [], []
+    for actuator in getattr(mechanism, "actuators", ()):
+        port = ports.get(actuator.port)
+        if port is None:
+            continue
+        at = np.asarray(port.at, dtype=float) * _MM
+        d = np.asarray(port.direction, dtype=float)
+        d = d / (np.hypot(*d) or 1.0)
+        length = 0.16 * size * _MM
+        base = at - length * d
+        coil = _spring(base, at, 0.025 * size * _MM)
+        drawn += ax.plot(coil[:, 0], coil[:, 1], color=_ACTUATOR, lw=1.2, zorder=8, solid_joinstyle="miter")
+        across = np.array([-d[1], d[0]]) * 0.05 * size * _MM
+        drawn += ax.plot(*np.column_stack([base - across, base + across]), color=_ACTUATOR, lw=2.0, zorder=8)
+        for k in np.linspace(-1, 1, 5):  # the ground hatch behind the reacting end
+            foot = base + k * across
+            ax.plot(*np.column_stack([foot, foot - 0.3 * np.hypot(*across) * (d + np.array([-d[1], d[0]]))]),
+                    color=_ACTUATOR, lw=0.7, zorder=8)
+        text = f"{actuator.name}: k = {actuator.stiffness / 1e6:.3g} N/µm"
+        if actuator.moving_mass:
+            text += f", m = {actuator.moving_mass * 1e3:.3g} g"
+        labels.append((text, base, {"fontsize": 7, "color": _ACTUATOR, "zorder": 9}))
+    return labels, drawn
+
+
+def _legend_handles(mechanism) -> list:
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [Patch(facecolor="0.82", edgecolor="0.35", hatch="///", label="ground"),
+               Patch(facecolor="#9ec5e8", edgecolor="#1f4e79", label="moving body"),
+               Patch(facecolor="#e07b39", edgecolor="#8a3b0f", label="hinge notch"),
+               Line2D([], [], color="#27ae60", marker=">", lw=1.4, label="port (direction)")]
+    if getattr(mechanism, "actuators", ()):
+        handles.append(Line2D([], [], color=_ACTUATOR, lw=1.2, label="actuator (spring to ground)"))
+    if mechanism.sensors:
+        handles.append(Line2D([], [], ls="none", marker="s", mfc="#f1c40f", mec="k", label="sensor"))
+    if mechanism.point_masses:
+        handles.append(Line2D([], [], ls="none", marker="D", mfc="#8e44ad", mec="k", label="point mass"))
+    return handles
+
+
 def mechanism_figure(mechanism, ax=None, labels: bool = True):
-    """The mechanism as drawn: bodies (ground hatched), hinge notches, ports (arrows), sensors and masses."""
+    """The mechanism as drawn: bodies (ground hatched), hinge notches, ports (arrows), actuators (springs along
+    their port's direction), sensors and point masses, with a legend below the drawing."""
     if ax is None:
-        outlines = [np.asarray(b.outline) for b in mechanism.bodies if b.outline is not None]
-        span = np.ptp(np.vstack(outlines), axis=0) if outlines else np.array([1.0, 1.0])
-        aspect = float(np.clip(span[1] / max(span[0], 1e-12), 0.25, 1.5))
-        _, ax = plt.subplots(figsize=(7.5, 1.2 + 6.0 * aspect), layout="constrained")
+        _, ax = plt.subplots(figsize=(7.5, 1.9 + 5.6 * _aspect(mechanism)), layout="constrained")
     fig = ax.figure
     if not any(b.outline is not None for b in mechanism.bodies):
         ax.axis("off")
@@ -71,6 +239,7 @@ def mechanism_figure(mechanism, ax=None, labels: bool = True):
                 transform=ax.transAxes)
         return fig
     size = _extent(mechanism)
+    names, notes, obstacles = [], [], []
     for body in mechanism.bodies:
         if body.outline is None:
             continue
@@ -81,9 +250,7 @@ def mechanism_figure(mechanism, ax=None, labels: bool = True):
         for hole in body.holes:
             hole = np.asarray(hole) * _MM
             ax.fill(hole[:, 0], hole[:, 1], facecolor="white", edgecolor=style["edgecolor"], lw=0.6)
-        if labels:
-            cx, cy = np.asarray(body.centroid) * _MM
-            ax.annotate(body.name, (cx, cy), ha="center", va="center", fontsize=8, color="0.15")
+        names.append((body.name, _label_point(outline), {"fontsize": 8, "color": "0.1"}))
     for hinge in mechanism.hinges:
         if hinge.at is None:
             continue
@@ -93,34 +260,59 @@ def mechanism_figure(mechanism, ax=None, labels: bool = True):
             notch = notch * _MM
             ax.fill(notch[:, 0], notch[:, 1], facecolor="#e07b39", edgecolor="#8a3b0f", lw=0.6, zorder=3)
         ax.plot(*at, "o", ms=4, color="#c0392b", zorder=4)
-        if labels:
-            ax.annotate(hinge.name, at, xytext=(4, 6), textcoords="offset points", fontsize=8, color="#8a3b0f",
-                        zorder=5)
+        notes.append((hinge.name, at, {"fontsize": 8, "color": "#8a3b0f", "zorder": 5}))
     for port in mechanism.ports:
         at = np.asarray(port.at) * _MM
         d = np.asarray(port.direction, dtype=float) * 0.12 * size * _MM
-        ax.annotate("", xy=at + d, xytext=at, arrowprops={"arrowstyle": "->", "color": "#27ae60", "lw": 1.4},
-                    zorder=6)
-        if labels:
-            ax.annotate(port.name, at + d, xytext=(3, 3), textcoords="offset points", fontsize=8,
-                        color="#1e8449", zorder=6)
+        arrow = ax.annotate("", xy=at + d, xytext=at, zorder=6,
+                            arrowprops={"arrowstyle": "->", "color": "#27ae60", "lw": 1.4})
+        obstacles.append(arrow.arrow_patch)
+        notes.append((port.name, at + d, {"fontsize": 8, "color": "#1e8449", "zorder": 6}))
+    actuator_labels, springs = _draw_actuators(ax, mechanism, size)
+    notes += actuator_labels
+    obstacles += springs
     ports = {p.name: p for p in mechanism.ports}
     for sensor in mechanism.sensors:
         if sensor.port in ports:
             at = np.asarray(ports[sensor.port].at) * _MM
             ax.plot(*at, "s", ms=8, mfc="#f1c40f", mec="k", zorder=7)
-            if labels:
-                ax.annotate(f"{sensor.name} ({sensor.mass * 1e3:.3g} g)", at, xytext=(5, -12),
-                            textcoords="offset points", fontsize=7, zorder=7)
+            notes.append((f"{sensor.name} ({sensor.mass * 1e3:.3g} g)", at, {"fontsize": 7, "zorder": 7}))
     for mass in mechanism.point_masses:
         at = np.asarray(mass.at) * _MM
         ax.plot(*at, "D", ms=6, mfc="#8e44ad", mec="k", zorder=7)
+        notes.append((f"{mass.name} ({mass.mass * 1e3:.3g} g)", at, {"fontsize": 7, "zorder": 7}))
     ax.set_aspect("equal")
+    ax.margins(0.06)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     ax.grid(alpha=0.25)
-    ax.set_title(f"{mechanism.name}: bodies, hinges (orange), ports (green)", fontsize=9)
+    ax.set_title(mechanism.name, fontsize=10)
+    handles = _legend_handles(mechanism)
+    _legend_below(ax, len(handles), handles, columns=4)
+    if labels:
+        for note in names + notes:
+            note[2]["bbox"] = {"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.7}
+        # body names first, centred where they can be; then hinges, ports, actuators, sensors, masses around
+        # their points, clear of the names, of each other, of the springs and of the port arrows
+        bodies = _place_labels(ax, names, obstacles, places=_CENTRED + _PLACES)
+        _place_labels(ax, notes, [*obstacles, *bodies])
     return fig
+
+
+def _shape_axes(mechanism, count: int, fig=None, colorbar: bool = False):
+    """A row of ``count`` equal-aspect axes sized to the drawing (no empty bands above and below)."""
+    if fig is None:
+        width = 3.8 if count > 1 else 6.0
+        height = 1.5 + 0.85 * width * _aspect(mechanism)
+        fig = plt.figure(figsize=(width * count + (0.9 if colorbar else 0.0), height), layout="constrained")
+    return fig, np.atleast_1d(fig.subplots(1, count, squeeze=False)[0])
+
+
+def _label_shape_axes(ax, first: bool) -> None:
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)", fontsize=8)
+    ax.set_ylabel("y (mm)", fontsize=8)
+    ax.tick_params(labelsize=7)
 
 
 def prb_mode_shape_figure(model, modal, modes: int = 3, fig=None):
@@ -131,9 +323,7 @@ def prb_mode_shape_figure(model, modal, modes: int = 3, fig=None):
     """
     mechanism = model.mechanism
     count = min(modes, len(modal.frequencies))
-    if fig is None:
-        fig = plt.figure(figsize=(4.0 * count, 3.6), layout="constrained")
-    axes = np.atleast_1d(fig.subplots(1, count, squeeze=False)[0])
+    fig, axes = _shape_axes(mechanism, count, fig)
     size = _extent(mechanism)
     for i, ax in enumerate(axes):
         q = np.asarray(model.basis) @ np.asarray(modal.shapes)[:, i]
@@ -162,60 +352,10 @@ def prb_mode_shape_figure(model, modal, modes: int = 3, fig=None):
                 ax.fill(*(moved * _MM).T, facecolor="#9ec5e8", edgecolor="#1f4e79", lw=0.8, alpha=0.9)
             elif body.fixed:
                 ax.fill(*(outline * _MM).T, facecolor="0.85", edgecolor="0.4", hatch="///", lw=0.6)
-        ax.set_aspect("equal")
-        ax.set_title(f"mode {i + 1}: {modal.frequencies[i]:.4g} Hz", fontsize=9)
-        ax.tick_params(labelsize=7)
-    fig.suptitle(f"PRB mode shapes ({modal.model}; dashed: rest, blue: displaced, exaggerated)", fontsize=9)
+        _label_shape_axes(ax, i == 0)
+        ax.set_title(f"mode {i + 1}: {_hz(modal.frequencies[i])} Hz", fontsize=9)
+    fig.suptitle(f"PRB mode shapes ({modal.model}): dashed at rest, blue displaced (exaggerated)", fontsize=9)
     return fig
-
-
-def hinge_stiffness_figure(stiffness: dict[str, dict[str, float]], ax=None):
-    """Rotational stiffness of each hinge by every model: ``stiffness[hinge][model]`` in N m/rad."""
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 3.6), layout="constrained")
-    hinges = list(stiffness)
-    models = list(dict.fromkeys(m for h in hinges for m in stiffness[h]))
-    width = 0.8 / max(len(models), 1)
-    for j, model in enumerate(models):
-        x = np.arange(len(hinges)) + (j - (len(models) - 1) / 2) * width
-        values = [stiffness[h].get(model, np.nan) for h in hinges]
-        ax.bar(x, values, width, label=model)
-    ax.set_xticks(np.arange(len(hinges)), hinges)
-    ax.set_xlabel("hinge")
-    ax.set_ylabel("K (N m/rad)")
-    ax.legend(fontsize=7, ncols=3, loc="lower center", bbox_to_anchor=(0.5, 1.06))
-    ax.grid(alpha=0.3, axis="y")
-    return ax.figure
-
-
-def velocity_figure(curves: dict[str, tuple[np.ndarray, np.ndarray]], unit: str = "mm/s", scale: float = 1e3,
-                    title: str = "Free decay: velocity", ax=None):
-    """Velocity against time for several free decays (the paper's Figure 16), ``curves[label] = (t, v)``."""
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7.5, 3.6), layout="constrained")
-    for label, (t, v) in curves.items():
-        ax.plot(t, np.asarray(v) * scale, lw=0.6, label=label, rasterized=len(t) > 2000)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel(f"velocity ({unit})")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
-    ax.set_title(title, fontsize=9)
-    return ax.figure
-
-
-def velocity_error_figure(t: np.ndarray, errors: dict[str, np.ndarray], ax=None,
-                          title: str = "Velocity difference against the closed form"):
-    """Percent error against time (the paper's Figure 15): ``errors[label]`` relative to the initial peak."""
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7.5, 3.2), layout="constrained")
-    for label, e in errors.items():
-        ax.plot(t, 100 * np.asarray(e), lw=0.7, label=label, rasterized=len(t) > 2000)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("error (% of the first peak)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title, fontsize=9)
-    return ax.figure
 
 
 def fem_mode_shape_figure(model, modal, modes: int = 3, fig=None):
@@ -228,11 +368,14 @@ def fem_mode_shape_figure(model, modal, modes: int = 3, fig=None):
 
     mesh = model.mesh
     count = min(modes, len(modal.frequencies))
-    if fig is None:
-        fig = plt.figure(figsize=(4.0 * count, 3.6), layout="constrained")
-    axes = np.atleast_1d(fig.subplots(1, count, squeeze=False)[0])
     nodes = np.asarray(mesh.nodes)[:, :2]
-    size = float(np.ptp(nodes, axis=0).max())
+    span = np.ptp(nodes, axis=0)
+    if fig is None:
+        width = 3.8 if count > 1 else 6.0
+        aspect = float(np.clip(span[1] / max(span[0], 1e-12), 0.25, 1.5))
+        fig = plt.figure(figsize=(width * count + 0.9, 1.5 + 0.85 * width * aspect), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, count, squeeze=False)[0])
+    size = float(span.max())
     corners = np.asarray(mesh.cells)[:, :3]
     for i, ax in enumerate(axes):
         u = np.asarray(model.expand(np.asarray(modal.shapes)[:, i]))[:, :2]
@@ -242,15 +385,164 @@ def fem_mode_shape_figure(model, modal, modes: int = 3, fig=None):
         # rasterized: an SVG of thousands of triangles is slow to write and to open
         rest = Triangulation(*(nodes * _MM).T, corners)
         ax.tripcolor(rest, np.ones(len(nodes)), cmap="Greys", vmin=0, vmax=5, rasterized=True)
-        shading = ax.tripcolor(Triangulation(*moved.T, corners), magnitude / magnitude.max(), shading="gouraud",
-                               cmap="viridis", rasterized=True)
-        ax.set_aspect("equal")
-        ax.set_title(f"mode {i + 1}: {modal.frequencies[i]:.4g} Hz", fontsize=9)
-        ax.tick_params(labelsize=7)
-    fig.colorbar(shading, ax=list(axes), shrink=0.7, label="|u| / max")
-    fig.suptitle(f"FE mode shapes ({model.idealization}, {modal.details.get('ndof', '?')} DOF; exaggerated)",
-                 fontsize=9)
+        shading = ax.tripcolor(Triangulation(*moved.T, corners), magnitude / max(magnitude.max(), 1e-300),
+                               shading="gouraud", cmap="viridis", vmin=0.0, vmax=1.0, rasterized=True)
+        _label_shape_axes(ax, i == 0)
+        ax.set_title(f"mode {i + 1}: {_hz(modal.frequencies[i])} Hz", fontsize=9)
+    fig.colorbar(shading, ax=list(axes), shrink=0.8, label="|u| / max |u| (1)")
+    fig.suptitle(f"FE mode shapes ({model.idealization}, {modal.details.get('ndof', '?')} DOF): grey at rest, "
+                 "coloured displaced (exaggerated)", fontsize=9)
     return fig
+
+
+def _deviation_text(percent: float) -> str:
+    return "0 (round-off)" if abs(percent) < 1e-9 else f"{percent:+.3g} %"
+
+
+def hinge_stiffness_figure(stiffness: dict[str, dict[str, float]], ax=None):
+    """Rotational stiffness of each hinge by every model as its difference from quadrature, in percent.
+
+    ``stiffness[hinge][model]`` in N m/rad. One row per model, one marker per hinge with its value written
+    beside it; the quadrature value of each hinge is in the legend. Hinges without a quadrature value (given
+    stiffness only) are drawn by value instead, on their own axis.
+    """
+    exact = {h: row["quadrature"] for h, row in stiffness.items() if row.get("quadrature")}
+    models = [m for m in dict.fromkeys(m for h in exact for m in stiffness[h]) if m != "quadrature"]
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.5, 1.6 + 0.42 * max(len(models), 2)), layout="constrained")
+    if not exact or not models:
+        return _stiffness_values_figure(stiffness, ax)
+    groups = _same_stiffness(stiffness, list(exact))
+    step = 0.6 / max(len(groups), 1)
+    for j, hinges in enumerate(groups):
+        first = hinges[0]
+        y = np.arange(len(models)) + (j - (len(groups) - 1) / 2) * step
+        percent = np.array([100 * (stiffness[first].get(m, np.nan) / exact[first] - 1) for m in models])
+        named = ", ".join(hinges) if len(hinges) <= 4 else f"{len(hinges)} hinges ({hinges[0]}, ..., {hinges[-1]})"
+        ax.plot(percent, y, "o", ms=5, label=f"{named}: quadrature {exact[first]:.5g} N m/rad")
+        for value, yy in zip(percent, y, strict=True):
+            if np.isfinite(value):
+                ax.annotate(_deviation_text(value), (value, yy), xytext=(5, 0), textcoords="offset points",
+                            va="center", fontsize=6.5)
+    ax.axvline(0.0, color="0.3", lw=0.8)
+    ax.set_yticks(np.arange(len(models)), models, fontsize=8)
+    ax.invert_yaxis()
+    low, high = ax.get_xlim()
+    ax.set_xlim(min(low, -0.5), max(high, 0.5) + 0.25 * (max(high, 0.5) - min(low, -0.5)))  # room for values
+    ax.set_xlabel("(K_model - K_quadrature) / K_quadrature (%)")
+    ax.set_ylabel("model")
+    ax.grid(alpha=0.3, axis="x")
+    _legend_below(ax, len(groups), columns=2)
+    ax.set_title("Hinge rotational stiffness: difference of each model from exact quadrature", fontsize=9)
+    return ax.figure
+
+
+def _same_stiffness(stiffness: dict[str, dict[str, float]], hinges: list[str]) -> list[list[str]]:
+    """Hinges grouped by equal stiffness under every model (to 1e-9 relative): one marker per group."""
+    groups: dict[tuple, list[str]] = {}
+    for hinge in hinges:
+        row = stiffness[hinge]
+        key = tuple(sorted((m, float(f"{v:.9e}")) for m, v in row.items() if np.isfinite(v)))
+        groups.setdefault(key, []).append(hinge)
+    return list(groups.values())
+
+
+def _stiffness_values_figure(stiffness: dict[str, dict[str, float]], ax):
+    """Stiffness values as dots (no quadrature to compare with): one row per hinge."""
+    hinges = list(stiffness)
+    for i, hinge in enumerate(hinges):
+        for model, value in stiffness[hinge].items():
+            ax.plot(value, i, "o", ms=5)
+            ax.annotate(f"{model}: {value:.5g}", (value, i), xytext=(5, 0), textcoords="offset points",
+                        va="center", fontsize=7)
+    ax.set_yticks(np.arange(len(hinges)), hinges)
+    ax.set_xlabel("K (N m/rad)")
+    ax.set_ylabel("hinge")
+    ax.grid(alpha=0.3, axis="x")
+    ax.set_title("Hinge rotational stiffness", fontsize=9)
+    return ax.figure
+
+
+def frequency_figure(table, ax=None, names: dict[str, str] | None = None):
+    """Natural frequencies of every source, mode by mode, as dots on a log axis with their values written.
+
+    ``table`` is a :class:`flexdyn.compare.modes.ModeComparison`; each dot is labelled with its frequency and
+    its difference from the reference source. ``names`` maps source keys to display names.
+    """
+    names = {**SOURCE_NAMES, **(names or {})}
+    sources = list(table.sources)
+    count = table.count
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.5, 1.7 + 0.22 * count * len(sources)), layout="constrained")
+    rows = table.rows()
+    step = 0.7 / max(len(sources), 1)
+    found = []
+    for j, name in enumerate(sources):
+        y, f, text = [], [], []
+        for row, entry in enumerate(rows):
+            item = entry.get(name)
+            if item is None or not np.isfinite(item["frequency"]):
+                continue
+            y.append(row + 1 + (j - (len(sources) - 1) / 2) * step)
+            f.append(item["frequency"])
+            difference = item.get("relative_difference")
+            text.append(f"{_hz(item['frequency'])} Hz" + (
+                f" ({100 * difference:+.2f} %)" if name != table.reference and difference is not None else ""))
+        label = names.get(name, name.replace("_", " ")) + (" (reference)" if name == table.reference else "")
+        ax.plot(f, y, "o", ms=5, label=label)
+        for value, yy, words in zip(f, y, text, strict=True):
+            ax.annotate(words, (value, yy), xytext=(5, 0), textcoords="offset points", va="center", fontsize=6.5)
+        found += f
+    ax.set_xscale("log")
+    if found:
+        ax.set_xlim(min(found) / 1.4, max(found) * 4.0)  # room for the values to the right
+    ax.set_yticks(np.arange(1, count + 1), [f"mode {k}" for k in range(1, count + 1)])
+    ax.set_ylim(count + 0.6, 0.4)
+    ax.set_xlabel("natural frequency (Hz)")
+    ax.set_ylabel("mode")
+    ax.grid(alpha=0.3, axis="x", which="both")
+    _legend_below(ax, len(sources))
+    reference = names.get(table.reference, table.reference.replace("_", " "))
+    ax.set_title(f"Natural frequencies of every method (in brackets: difference from {reference})", fontsize=9)
+    return ax.figure
+
+
+def _legend_below(ax, count: int, handles=None, columns: int = 3) -> None:
+    """A legend under the axes, outside the data (constrained layout makes room for it), in up to ``columns``."""
+    if handles is None:
+        handles, _ = ax.get_legend_handles_labels()
+    ax.figure.legend(handles=handles, fontsize=7, loc="outside lower center", ncols=min(max(count, 1), columns),
+                     frameon=False)
+
+
+def velocity_figure(curves: dict[str, tuple[np.ndarray, np.ndarray]], unit: str = "mm/s", scale: float = 1e3,
+                    title: str = "Free decay: velocity", ax=None):
+    """Velocity against time for several free decays (the paper's Figure 16), ``curves[label] = (t, v)``."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.5, 3.8), layout="constrained")
+    for label, (t, v) in curves.items():
+        ax.plot(t, np.asarray(v) * scale, lw=0.6, label=label, rasterized=len(t) > 2000)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(f"velocity ({unit})")
+    ax.grid(alpha=0.3)
+    _legend_below(ax, len(curves))
+    ax.set_title(title, fontsize=9)
+    return ax.figure
+
+
+def velocity_error_figure(t: np.ndarray, errors: dict[str, np.ndarray], ax=None,
+                          title: str = "Velocity difference against the closed form"):
+    """Percent error against time (the paper's Figure 15): ``errors[label]`` relative to the initial peak."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7.5, 3.6), layout="constrained")
+    for label, e in errors.items():
+        ax.plot(t, 100 * np.asarray(e), lw=0.7, label=label, rasterized=len(t) > 2000)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("velocity error (% of the first peak)")
+    ax.grid(alpha=0.3)
+    _legend_below(ax, len(errors))
+    ax.set_title(title, fontsize=9)
+    return ax.figure
 
 
 def _log_axis(ax) -> None:
@@ -263,17 +555,32 @@ def _log_axis(ax) -> None:
         "e+0", "e+").replace("1e+0", "1")))
 
 
+#: errors below this are round-off of double precision: drawn at the floor, and the y range stops there
+_ROUND_OFF = 1e-16
+
+
+def _meaningful_range(ax, values: list[np.ndarray], decades: float = 16.0) -> None:
+    """Limit a log axis to the data: from the largest value down at most ``decades``, never below round-off."""
+    finite = np.concatenate([v[np.isfinite(v) & (v > 0)] for v in values]) if values else np.array([])
+    if finite.size == 0:
+        return
+    top = float(finite.max())
+    bottom = max(float(finite.min()), top * 10 ** -decades, _ROUND_OFF)
+    ax.set_ylim(bottom / 3, top * 3)
+
+
 def period_error_figure(dynamics, fig=None, prefixes=None):
     """|time error| / T_d and |velocity error| against the period number for several dynamic comparisons.
 
-    ``prefixes`` (one per comparison) name the model in the legend, e.g. "lumped", "lever".
+    ``prefixes`` (one per comparison) name the model in the legend, e.g. "lumped", "lever". The legend sits
+    below both panels, the y range spans the data's decades down to round-off (1e-16), never further.
     """
     if fig is None:
-        fig = plt.figure(figsize=(7.5, 4.6), layout="constrained")
+        fig = plt.figure(figsize=(7.5, 5.2), layout="constrained")
     ax_t, ax_v = fig.subplots(2, 1, sharex=True)
-    floor = 1e-16
     prefixes = prefixes or [""] * len(dynamics)
     fem_drawn = set()
+    drawn_t, drawn_v = [], []
     for dyn, prefix in zip(dynamics, prefixes, strict=True):
         k = np.arange(1, dyn.count + 1)
         sources = [("numerical", dyn.label)]
@@ -282,16 +589,21 @@ def period_error_figure(dynamics, fig=None, prefixes=None):
             sources.append(("fem", "FE transient"))
         for which, label in sources:
             name = f"{prefix}, " if prefix else ""
-            line, = ax_t.semilogy(k, np.maximum(np.abs(dyn.time_errors(which)), floor), lw=0.9,
-                                  label=f"{name}zeta {dyn.zeta:.4g}: {label}")
-            ax_v.semilogy(k, np.maximum(np.abs(dyn.velocity_errors(which)), floor), lw=0.9, color=line.get_color())
-    for ax in (ax_t, ax_v):
+            e_t = np.maximum(np.abs(dyn.time_errors(which)), _ROUND_OFF)
+            e_v = np.maximum(np.abs(dyn.velocity_errors(which)), _ROUND_OFF)
+            line, = ax_t.semilogy(k, e_t, lw=0.9, label=f"{name}zeta {dyn.zeta:.4g}: {label}")
+            ax_v.semilogy(k, e_v, lw=0.9, color=line.get_color())
+            drawn_t.append(e_t)
+            drawn_v.append(e_v)
+    for ax, drawn in ((ax_t, drawn_t), (ax_v, drawn_v)):
+        _meaningful_range(ax, drawn)
         _log_axis(ax)
         ax.grid(alpha=0.3)
-    ax_t.set_ylabel("|time error| / T_d")
-    ax_v.set_ylabel("|velocity error|")
+    ax_t.set_ylabel("|time error| / T_d (1)")
+    ax_v.set_ylabel("|velocity error| / |v| (1)")
     ax_v.set_xlabel("period k (k-th velocity peak)")
-    ax_t.legend(fontsize=6, loc="best")
+    handles, labels = ax_t.get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="outside lower center", ncols=2, frameon=False)
     ax_t.set_title("Errors against the closed form, every period", fontsize=9)
     return fig
 
@@ -299,29 +611,32 @@ def period_error_figure(dynamics, fig=None, prefixes=None):
 def identification_figure(result, fig=None, title: str | None = None):
     """A record with the free decay identified from it (top) and the residual (bottom).
 
-    ``result`` is an identification result of :mod:`flexdyn.identify` (with its ``record``).
+    ``result`` is an identification result of :mod:`flexdyn.identify` (with its ``record``). The model is the
+    sum of the reported modes, so it is set beside the record over the samples the fit used; where the
+    identification filtered the record to a band, the residual holds the out-of-band content as well.
     """
     record = result.record
     if fig is None:
-        fig = plt.figure(figsize=(7.5, 4.2), layout="constrained")
+        fig = plt.figure(figsize=(7.5, 4.6), layout="constrained")
     top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1))
     t = record.time
     fitted = result.model(t)
     unit = record.unit or "record units"
     # rasterized: a record has thousands of samples, which as SVG paths are slow to write and to draw
     top.plot(t, record.signal, lw=0.5, color="0.55", label=f"record ({record.name})", rasterized=True)
-    top.plot(t, fitted + result.offset, lw=0.8, color="tab:red", label=f"identified ({result.method})",
-             rasterized=True)
+    top.plot(t, fitted + result.offset, lw=0.8, color="tab:red",
+             label=f"identified ({result.method}, {len(result.modes)} modes)", rasterized=True)
     fitted_part = np.isfinite(fitted)
     bottom.plot(t[fitted_part], (record.signal - result.offset - fitted)[fitted_part], lw=0.4, color="tab:green",
                 rasterized=True)
     top.set_ylabel(f"{record.quantity} ({unit})")
-    bottom.set_ylabel("residual")
+    bottom.set_ylabel(f"residual ({unit})")
     bottom.set_xlabel("time (s)")
     for ax in (top, bottom):
         ax.grid(alpha=0.3)
-    top.legend(fontsize=7, loc="upper right")
-    modes = ", ".join(f"{m.frequency:.4g} Hz, zeta {m.damping_ratio:.4g} ± {m.damping_ratio_std:.1g}"
+    handles, labels = top.get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="outside lower center", ncols=2, frameon=False)
+    modes = ", ".join(f"{_hz(m.frequency)} Hz, zeta {m.damping_ratio:.4g} ± {m.damping_ratio_std:.1g}"
                       for m in result.modes[:3])
     top.set_title(title or f"Identified: {modes}", fontsize=9)
     return fig

@@ -1,7 +1,8 @@
 """A self-contained HTML report: sections of text, tables and figures, one file that needs no network.
 
-Figures are rendered once to PNG (embedded in the page as ``data:`` URIs) and SVG (written beside it under
-``figures/``); the page has no external style sheet, font or script. A tiny inline script marks
+Figures are laid out once and rendered to SVG (embedded in the page as a ``data:`` URI, and written beside it
+under ``figures/``) and PNG (written under ``figures/`` from the same layout); the page has no external style
+sheet, font or script. A tiny inline script marks
 ``<body data-rendered="N" data-images="M">`` with the number of images that decoded (naturalWidth > 0) out of
 the number on the page, which is how the browser test checks what a reader sees.
 
@@ -22,7 +23,6 @@ from __future__ import annotations
 
 import base64
 import html
-import io
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -90,7 +90,7 @@ class Table:
 
 @dataclass
 class Figure:
-    """A rendered matplotlib figure: PNG (embedded) and SVG (written to ``figures/NAME.svg``)."""
+    """A rendered matplotlib figure: SVG (embedded, and written to ``figures/NAME.svg``) and PNG (``NAME.png``)."""
 
     name: str
     png: bytes
@@ -99,21 +99,19 @@ class Figure:
 
     @classmethod
     def from_matplotlib(cls, fig, name: str, caption: str = "", dpi: int = 110) -> Figure:
-        import matplotlib.pyplot as plt
+        from .figures import render
 
-        fig = getattr(fig, "figure", fig)  # an Axes gives its Figure
-        png, svg = io.BytesIO(), io.BytesIO()
-        fig.savefig(png, format="png", dpi=dpi)
-        fig.savefig(svg, format="svg")
-        plt.close(fig)
-        return cls(name, png.getvalue(), svg.getvalue(), caption)
+        svg, png = render(fig, dpi=dpi)  # one layout for both formats; closes the figure
+        return cls(name, png, svg, caption)
 
     def html(self) -> str:
-        data = base64.b64encode(self.png).decode("ascii")
+        data = base64.b64encode(self.svg).decode("ascii")
         caption = html.escape(self.caption)
-        return (f"<figure id='fig-{html.escape(self.name)}'><img alt='{caption or html.escape(self.name)}' "
-                f"src='data:image/png;base64,{data}'><figcaption>{caption} "
-                f"<a href='figures/{html.escape(self.name)}.svg'>(SVG)</a></figcaption></figure>")
+        name = html.escape(self.name)
+        return (f"<figure id='fig-{name}'><img alt='{caption or name}' "
+                f"src='data:image/svg+xml;base64,{data}'><figcaption>{caption} "
+                f"<a href='figures/{name}.svg'>(SVG)</a> <a href='figures/{name}.png'>(PNG)</a></figcaption>"
+                f"</figure>")
 
 
 @dataclass

@@ -17,9 +17,7 @@ from .versions import versions
 
 __all__ = ["hinge_stiffness_table", "mechanism_document", "write_mechanism_report"]
 
-_PRETTY = {"prb": "PRB (revolute + torsional spring)", "prb_compliance": "PRB (3-DOF compliance elements)",
-           "fem": "FE plane stress", "fem_plane_strain": "FE plane strain", "fem_3d": "FE 3D solid",
-           "measured": "measured"}
+_PRETTY = figures.SOURCE_NAMES
 
 
 def pretty(name: str) -> str:
@@ -64,7 +62,8 @@ def _description_section(doc: HtmlDocument, comparison) -> None:
                       f"nu = {mat.nu:g}, rho = {mat.rho:g} kg/m^3; plate thickness b = {mech.thickness * 1e3:.4g} mm.")
     if any(b.outline is not None for b in mech.bodies):
         section.figure(figures.mechanism_figure(mech), "mechanism", "The mechanism as described: bodies (ground "
-                       "hatched), hinge notches in orange, ports as green arrows, sensors as yellow squares.")
+                       "hatched), hinge notches in orange, ports as green arrows, actuators as springs to ground "
+                       "along their port's direction, sensors as yellow squares.")
     if mech.bodies:
         section.table(["body", "fixed", "mass (g)", "inertia about centroid (kg m^2)", "centroid (mm)"],
                       [[b.name, "yes" if b.fixed else "no", b.mass * 1e3, b.inertia,
@@ -106,7 +105,8 @@ def _hinge_section(doc: HtmlDocument, comparison) -> dict:
                       [[h, *[row.get(m) for m in models]] for h, row in table.items()],
                       caption="Rotational stiffness K = 1 / C(theta_z, M_z) of each hinge", notes=notes)
         section.figure(figures.hinge_stiffness_figure(table), "hinge-stiffness",
-                       "Rotational stiffness of each hinge by every closed form and by quadrature.")
+                       "Rotational stiffness of each hinge by every closed form, as its difference from exact "
+                       "quadrature (the quadrature values are in the legend and the table above).")
     else:
         section.paragraph("No hinge stiffness to show.")
     return {"stiffness": table, "notes": notes}
@@ -144,7 +144,8 @@ def _modes_section(doc: HtmlDocument, comparison) -> None:
                          "± one standard deviation"])
     if comparison.skipped:
         section.items([f"{pretty(k)}: {v}" for k, v in comparison.skipped.items()], "Methods that did not run")
-    section.figure(table.plot(), "frequencies", "Natural frequencies of every method, mode by mode.")
+    section.figure(figures.frequency_figure(table, names={name: pretty(name) for name in names}), "frequencies",
+                   "Natural frequencies of every method, mode by mode, with the difference from the reference.")
     prb_model, prb_modal = comparison.models.get("prb"), comparison.modal.get("prb")
     if prb_model is not None and prb_model.hinge_model != "lumped" and prb_modal.shapes is not None:
         section.figure(figures.prb_mode_shape_figure(prb_model, prb_modal), "prb-modes",
@@ -219,7 +220,8 @@ def _dynamic_table(section: Section, dyn, unit: str, scale: float, shown: str, n
     notes = [f"T_d = {dyn.damped_period:.6g} s; {dyn.count} periods in the record",
              f"numerical: {dyn.numerical.method}; drift {dyn.drift('numerical'):.3e} of a period per period"]
     if has_fem:
-        notes.append(f"FE: {dyn.fem.method}; drift {dyn.drift('fem'):.3e} of a period per period (a different "
+        method = dyn.fem.method.removeprefix("FE transient: ")
+        notes.append(f"FE transient: {method}; drift {dyn.drift('fem'):.3e} of a period per period (a different "
                      "natural frequency, not an integration error); released from the same displacement, its "
                      "peak velocities differ by about the ratio of the frequencies")
     name = name or dyn.label

@@ -445,7 +445,9 @@ def paper_study(out_dir: str | Path | None = "paper-report", *, seed: int = 0, p
     html = None
     if out_dir is not None:
         with output_folder(out_dir) as staging:
-            paper.write(staging)
+            drawn = {f.name.removeprefix("paper-"): (f.svg, f.png) for f in doc.figures
+                     if f.name.startswith("paper-")}
+            paper.write(staging, rendered=drawn)  # the lumped figures as the HTML report drew them
             doc.write(staging, data)
         html = Path(out_dir) / "report.html"
     seconds = time.perf_counter() - start
