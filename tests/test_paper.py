@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from _figures import checking_figures
 
 from flexdyn import paper
 from flexdyn.cli import main
@@ -29,8 +30,11 @@ def full_report():
 
 def test_json_gives_the_corrected_numbers_and_out_writes_figures(tmp_path, capsys):
     out = tmp_path / "report"
-    assert main(["paper", "--out", str(out), "--json"]) == 0
+    with checking_figures() as found:
+        assert main(["paper", "--out", str(out), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
+    # every figure of the study: units on every axis, no doubled word, no clipped title (tests/_figures.py)
+    assert len(found) >= 12 and [p for problems in found.values() for p in problems] == []
     # reference values (paper-numbers.md) are printed to 5 significant digits: compare to half a unit of the
     # last digit
     assert data["hinge_stiffness"] == pytest.approx(18.961, abs=5e-4)
@@ -54,6 +58,8 @@ def test_json_gives_the_corrected_numbers_and_out_writes_figures(tmp_path, capsy
         png, svg = out / f"{name}.png", out / f"{name}.svg"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
         assert b"<svg" in svg.read_bytes()[:1000] and svg.stat().st_size > 20_000
+        # drawn once: the lumped figures are the bytes the HTML report embeds, not a second drawing
+        assert svg.read_bytes() == (out / "figures" / f"paper-{name}.svg").read_bytes()
     study = data.pop("study")  # the whole study beyond the lumped level (issue 6)
     assert {"lever", "loaded_lever", "accelerometer", "experiment", "lumped_dynamics", "versions"} <= set(study)
     assert json.loads((out / "paper.json").read_text()) == data
