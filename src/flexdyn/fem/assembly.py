@@ -10,7 +10,9 @@ Idealisations of the plate of thickness b:
     the plate extruded to its thickness and meshed with quadratic tetrahedra (:mod:`flexdyn.fem.solid`).
 
 In 2D the matrices are per unit width times b, so forces and masses are totals over the plate thickness.
-Sensors (at their ports) and point masses are added as masses at their nodes, in every direction.
+Sensors (at their ports) and point masses are added as masses at their nodes, in every direction. An
+actuator's moving mass moves along the actuator's axis only (the effective axial mass of a stack, as in the
+PRB model): ``m d d^T`` on its port node's in-plane DOFs, ``d`` the port's unit direction.
 
 Examples
 --------
@@ -80,6 +82,10 @@ class FEModel:
         Plate thickness b, m.
     lumped_masses : dict of str to (int, float)
         Node and mass of every sensor, point mass and actuator moving mass.
+    mass_directions : dict of str to ndarray
+        For the lumped masses that move along one axis only (actuators' moving masses, keyed
+        ``"actuator:<name>"`` as in ``lumped_masses``): the unit direction (3 components); the mass matrix holds
+        ``m d d^T`` on the node's DOFs. The other lumped masses act in every direction.
     springs : dict of str to (int, ndarray, float)
         Actuators: node, unit direction (3 components) and stiffness (N/m) of a spring to ground.
     assumptions : tuple of str
@@ -98,6 +104,7 @@ class FEModel:
     springs: dict[str, tuple[int, np.ndarray, float]] = field(default_factory=dict)
     assumptions: tuple[str, ...] = ()
     details: dict[str, Any] = field(default_factory=dict)
+    mass_directions: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def ndof(self) -> int:
@@ -131,8 +138,13 @@ class FEModel:
         return full.reshape((self.mesh.nodes.shape[0], self.dim, *u_free.shape[1:]))
 
     def mesh_mass(self) -> float:
-        """Mass of the continuum plus the lumped masses, kg (from the mass matrix: sum over one direction)."""
-        return float(self.M.sum() / self.dim)
+        """Mass of the continuum plus the lumped masses, kg (from the mass matrix: sum over one direction; a mass
+        along one axis only, ``m d d^T``, counted once as m)."""
+        total = float(self.M.sum() / self.dim)
+        for name, d in self.mass_directions.items():
+            m = self.lumped_masses[name][1]
+            total += m - m * float(np.sum(d[: self.dim])) ** 2 / self.dim
+        return total
 
 
 def _skfem_mesh(fmesh: FEMesh):
@@ -279,9 +291,16 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
     K.data *= scale  # in place: K * scale would hold a second copy of the matrix for a moment
     M.data *= scale
     lumped = _lumped_masses(mech, fmesh)
-    for node, m in lumped.values():
+    directions = _moving_mass_directions(mech, lumped)
+    for name, (node, m) in lumped.items():
         dofs = np.arange(fmesh.dim * node, fmesh.dim * node + fmesh.dim)
-        M = _add_entries(M, dofs, dofs, np.full(fmesh.dim, m))
+        if name in directions:  # along the actuator's axis only: m d d^T
+            d = directions[name][: fmesh.dim]
+            rows, cols, values = np.repeat(dofs, dofs.size), np.tile(dofs, dofs.size), m * np.outer(d, d).ravel()
+            keep = values != 0  # an axis-aligned actuator adds to one diagonal entry, no x-y coupling
+            M = _add_entries(M, rows[keep], cols[keep], values[keep])
+        else:
+            M = _add_entries(M, dofs, dofs, np.full(fmesh.dim, m))
     springs = _actuator_springs(mech, fmesh)
     for node, direction, k in springs.values():
         g = np.zeros(K.shape[0])
@@ -305,10 +324,14 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
         *fmesh.assumptions,
     )
     if springs:
-        assumptions += ("actuators: a spring to ground along the port direction at the port's node, their moving "
-                        "mass lumped there (in every direction); actuator damping is not in the FE matrices",)
+        assumptions += ("actuators: a spring to ground along the port direction at the port's node; actuator "
+                        "damping is not in the FE matrices",)
+    if directions:
+        assumptions += ("actuators' moving mass: a stack's effective axial mass, moving along the actuator's axis "
+                        "only (m d d^T at the port's node, as in the PRB model)",)
     return FEModel(fmesh, K, M, free, K_free, M_free, idealization, mech.material, float(mech.thickness),
-                   lumped, springs, assumptions, {"element": "P2 isoparametric (scikit-fem)", "intorder": intorder})
+                   lumped, springs, assumptions, {"element": "P2 isoparametric (scikit-fem)", "intorder": intorder},
+                   directions)
 
 
 def _add_entries(A: sp.csr_matrix, rows: np.ndarray, cols: np.ndarray, values: np.ndarray) -> sp.csr_matrix:
@@ -363,6 +386,16 @@ def _lumped_masses(mech, fmesh: FEMesh) -> dict[str, tuple[int, float]]:
     for act in mech.actuators:
         if act.moving_mass > 0:
             out[f"actuator:{act.name}"] = (_port_node(mech, fmesh, act), float(act.moving_mass))
+    return out
+
+
+def _moving_mass_directions(mech, lumped: dict[str, tuple[int, float]]) -> dict[str, np.ndarray]:
+    """Unit direction (3 components) of every actuator's moving mass in ``lumped``: its port's direction."""
+    out = {}
+    for act in mech.actuators:
+        if f"actuator:{act.name}" in lumped:
+            d = np.asarray(mech.port(act.port).direction, dtype=float)
+            out[f"actuator:{act.name}"] = np.concatenate([d / np.linalg.norm(d), np.zeros(3 - len(d))])
     return out
 
 

@@ -137,11 +137,21 @@ def write_deck(model: FEModel, path: str | Path, analysis: str = "modal", n_mode
     lines.append("*SOLID SECTION, ELSET=EALL, MATERIAL=MAT")
     if dim == 2:
         lines.append(f"{section:.12e}")
-    mass_nodes = []
+    mass_nodes, axial_nodes = [], []
+    directions = getattr(model, "mass_directions", {})
     for k, (name, (node, m)) in enumerate(model.lumped_masses.items()):
         eid = n_elem + k + 1
         carrier = node + 1
-        if dim == 2:
+        if name in directions:
+            # a mass along one axis only (m d d^T): its own node whose DOF 1 is d . u of the part's node, the
+            # other DOFs held, so its kinetic energy is m (d . u')^2 / 2
+            carrier = nodes.shape[0] + k + 1
+            axial_nodes.append(carrier)
+            d = np.asarray(directions[name], dtype=float)[:dim]
+            terms = [(node + 1, c + 1, -float(d[c])) for c in range(dim) if d[c] != 0]
+            lines += ["*NODE", f"{carrier}, {_fmt(pad[node])}", "*EQUATION", str(len(terms) + 1),
+                      ", ".join([f"{carrier}, 1, 1.0", *(f"{n}, {c}, {v:.16g}" for n, c, v in terms)])]
+        elif dim == 2:
             # a MASS element on a node of an expanded plane element stops ccx (add_bo_st); put it on its own node,
             # tied in-plane to the part's node and held out of plane
             carrier = nodes.shape[0] + k + 1
@@ -173,6 +183,7 @@ def write_deck(model: FEModel, path: str | Path, analysis: str = "modal", n_mode
     lines += [", ".join(map(str, clamped[i:i + 16])) for i in range(0, len(clamped), 16)]
     lines += ["*BOUNDARY", f"CLAMP, 1, {dim}"]
     lines += [f"{n}, 3, 3" for n in mass_nodes]
+    lines += [f"{n}, 2, 3" for n in axial_nodes]
     lines += [f"{n}, 1, 3" for n in ground_nodes]
     lines.append("*STEP")
     if analysis == "modal":
