@@ -1,7 +1,9 @@
-"""The shared real measurements (``../shared/data`` next to the repository), found by one rule for every test.
+"""The real measurements the tests use, found by one rule for every test.
 
-A test that needs them calls :func:`shared_data`: it skips when the data are absent on a developer's machine,
-and fails when ``CI=true``, because the CI run always has them and a silent skip there would hide a lost check.
+The five pyFRF impact records ship inside the package (``src/flexdyn/data/pyfrf-impacts/``, MIT licence), so
+:func:`shared_data` finds them in every checkout and never skips. A name that is not shipped is looked for in
+``../shared/data`` beside the repository: absent there, the calling test skips on a developer's machine and
+fails under ``CI=true`` (the CI run always has the shared data, and a silent skip would hide a lost check).
 """
 
 from __future__ import annotations
@@ -11,19 +13,24 @@ from pathlib import Path
 
 import pytest
 
-__all__ = ["DATA_ROOT", "shared_data"]
+from flexdyn.data import DATA_FOLDER
 
-#: ``../shared/data`` beside the repository root
+__all__ = ["DATA_ROOT", "SHIPPED_ROOT", "shared_data"]
+
+#: the data sets shipped with the package
+SHIPPED_ROOT = DATA_FOLDER
+#: ``../shared/data`` beside the repository root, for data that are not shipped
 DATA_ROOT = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def shared_data(name: str) -> Path:
-    """The path of ``DATA_ROOT / name`` (a file or a folder, e.g. ``"pyfrf-impacts/measurements_1.npy"``); skip
-    the calling test if it is absent, fail it instead under ``CI=true``."""
-    path = DATA_ROOT / name
-    if path.exists():
-        return path
-    reason = f"shared data {name!r} not found at {path}"
+    """The path of ``name`` (a file or a folder, e.g. ``"pyfrf-impacts/measurements_1.npy"``): the shipped copy
+    when there is one, else ``DATA_ROOT / name``; skip the calling test if that is absent too, fail it instead
+    under ``CI=true``."""
+    for root in (SHIPPED_ROOT, DATA_ROOT):
+        if (root / name).exists():
+            return root / name
+    reason = f"data {name!r} is not shipped (in {SHIPPED_ROOT}) and not found at {DATA_ROOT / name}"
     if os.environ.get("CI", "").strip().lower() == "true":
         pytest.fail(f"{reason}; CI=true and the CI run always has the shared data", pytrace=False)
     pytest.skip(reason)

@@ -133,10 +133,15 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def examples(
         json: bool = typer.Option(False, "--json", help="Print the list as JSON (name, title, file)."),
+        data: bool = typer.Option(False, "--data", help="List the shipped measured records instead (name, "
+                                  "file, licence); their names work wherever a record FILE is asked for."),
     ) -> None:
         """List the shipped mechanism descriptions (use their names wherever a FILE is asked for)."""
         from ..mechanism import EXAMPLES, example_path, load_example
 
+        if data:
+            _records(json)
+            return
         if json:
             print_json([{"name": name, "title": load_example(name).name, "file": str(example_path(name))}
                         for name in EXAMPLES])
@@ -145,3 +150,20 @@ def register(app: typer.Typer) -> None:
         for name in EXAMPLES:
             table.add_row(name, load_example(name).name, str(example_path(name)))
         console.print(table)
+
+
+def _records(as_json: bool) -> None:
+    """``flexdyn examples --data``: the shipped records, their files and licence."""
+    from ..data import DATA_FOLDER, DATA_SETS, records
+
+    found = records()
+    if as_json:
+        print_json(found)
+        return
+    table = Table("name", "data set", "file", title="Shipped measured records (flexdyn damping NAME ...)")
+    for record in found:
+        table.add_row(record["name"], record["data_set"], record["file"])
+    console.print(table)
+    for name, data_set in DATA_SETS.items():
+        console.print(f"{name}: {data_set['description']}; from the {data_set['origin']}, {data_set['licence']} "
+                      f"licence ({DATA_FOLDER / name / 'LICENSE'})")
