@@ -99,12 +99,15 @@ def test_json_runs_show_progress_on_a_terminal_stderr_only(terminal, monkeypatch
 
 
 def test_free_decay_mode_ignores_mesh_noise_at_the_output():
-    from flexdyn.compare.study import _first_moving_mode
+    from flexdyn.compare.study import _decayed_mode
+    from flexdyn.results import ModalResult
 
-    # the bridge amplifier's FE port motions at the output (mass-normalised, kg^-1/2): mode 1 is the rocking mode,
-    # which moves the output only by mesh asymmetry; the FE decay once ran on it (306.8 Hz against the PRB's
-    # 416 Hz mode 2), a time "error" of 46 periods that was the comparison of two different modes
+    # the bridge amplifier's FE port motions at the output (mass-normalised, kg^-1/2): modes 1, 3 and 5 move the
+    # output only by mesh asymmetry; the FE decay once ran on mode 1 (306.8 Hz against the PRB's 416 Hz mode 2),
+    # a time "error" of 46 periods that was the comparison of two different modes. The decay releases the mode
+    # that dominates the output (smallest effective mass 1 / phi^2): the working mode 4, never a noise mode
     phi = np.array([2.1e-5, 2.25, 7.6e-4, 15.6, 9.8e-5, 1.03])
-    assert _first_moving_mode(phi) == 1
-    assert _first_moving_mode(np.array([0.0, 0.3, 1.0])) == 1  # the PRB's exact zero
-    assert _first_moving_mode(np.array([0.02, 1.0])) == 0  # a real, if small, participation counts
+    noisy = ModalResult(np.arange(1.0, 7.0), np.zeros(6), effective_mass={"output": 1 / phi**2})
+    assert _decayed_mode(noisy, "output", "m")[0] == 3
+    exact_zero = ModalResult(np.arange(1.0, 4.0), np.zeros(3), effective_mass={"output": np.array([np.inf, 11.1, 1.0])})
+    assert _decayed_mode(exact_zero, "output", "m")[0] == 2  # the PRB's exact zero is an infinite mass

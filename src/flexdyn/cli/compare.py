@@ -8,6 +8,7 @@ from pathlib import Path
 import typer
 from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
 from ..errors import InputError
 from ._common import console, load_mechanism, print_json
@@ -42,7 +43,7 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
                    integrator: str = "DOP853", step: float | None = None, rtol: float = 1e-12,
                    coarse_step: float | None = None, duration: float | None = None, output: str | None = None,
                    fem: bool = True, fem_3d: bool = False, elements_across_neck: float | None = None,
-                   modes: int = 4, progress=None):
+                   modes: int = 4, progress=None, mode: int | None = None):
     """Load ``file`` and run :func:`flexdyn.compare.study.compare_mechanism` with command-line options."""
     from ..compare.study import compare_mechanism
 
@@ -68,37 +69,20 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
         mech, [str(p) for p in measured or ()], fem=fem, fem_3d=fem_3d, fem_options=options,
         zetas=list(zeta) if zeta else None, output=output,
         integrators=integrators_from_options(integrator, step, rtol, coarse_step), duration=duration,
-        modes=modes, progress=progress)
+        modes=modes, progress=progress, mode=mode)
 
 
 def _print(result) -> None:
     mech = result.mechanism
     console.print(f"[bold]{escape(mech.name)}[/bold]  ({escape(mech.source)})", markup=True)
-    table = result.modes
-    reference = _NAMES.get(table.reference, table.reference)
-    modes = Table(title=f"Natural frequencies (Hz), difference against {reference}", show_edge=False)
-    modes.add_column("mode", justify="right")
-    for name in table.sources:
-        modes.add_column(_NAMES.get(name, name), justify="right")
-    rows = table.rows()
-    for entry in rows:
-        cells = [str(entry["mode"])]
-        for name in table.sources:
-            item = entry.get(name)
-            if item is None:
-                cells.append("-")
-                continue
-            cells.append(table.frequency_text(name, item))
-        modes.add_row(*cells)
-    console.print(modes)
-    if rows:
-        damping = [f"{_NAMES.get(k, k)} {v['damping_ratio']:.4g}"
-                   + (f" ± {v['damping_ratio_std']:.2g}" if v.get("damping_ratio_std") is not None else "")
-                   for k, v in rows[0].items() if k != "mode"]
-        console.print("damping ratio of mode 1: " + ", ".join(damping))
+    _print_modes(result.modes)
     for name, reason in result.skipped.items():
         console.print(f"[yellow]not run[/yellow] {escape(_NAMES.get(name, name))}: {escape(reason)}", markup=True)
     for dyn in result.dynamics:
+        if dyn.mode is not None:
+            f = float(result.modal["prb"].frequencies[dyn.mode - 1])
+            console.print(Text(f"free decay of PRB mode {dyn.mode} ({f:.5g} Hz): {dyn.mode_reason}"
+                               + (f"; FE transient: {dyn.fem_mode_reason}" if dyn.fem_mode_reason else "")))
         has_fem = dyn.fem is not None
         title = (f"Free decay at {result.output}, ζ = {dyn.zeta:.4g}, T_d = {dyn.damped_period:.6g} s: "
                  f"{dyn.label} and {'FE' if has_fem else 'no FE'} against the closed form")
@@ -117,6 +101,36 @@ def _print(result) -> None:
         if has_fem:
             console.print(f"  FE: {dyn.fem.method}; drift {dyn.drift('fem'):.3g} of a period per period "
                           "(a different natural frequency, not an integration error)")
+
+
+def _print_modes(table) -> None:
+    """The frequency table: one row per mode paired by shape, each cell the frequency, the difference against
+    the reference, and which mode of that method it is with its MAC; then the modes with no partner."""
+    reference = _NAMES.get(table.reference, table.reference)
+    columns = table.columns
+    modes = Table(title=f"Natural frequencies (Hz), difference against {reference}; modes paired by shape",
+                  show_edge=False)
+    modes.add_column("row", justify="right")
+    for name in columns:
+        modes.add_column(_NAMES.get(name, name), justify="right")
+    rows = table.rows()
+    for row, entry in enumerate(rows):
+        cells = [str(entry["mode"])]
+        for name in columns:
+            item = entry.get(name)
+            cells.append("-" if item is None else Text.assemble(
+                table.frequency_text(name, item), "\n", (table.pairing_text(name, item, row), "dim")))
+        modes.add_row(*cells)
+    console.print(modes)
+    for note in table.notes:
+        console.print(Text(f"  {note}", style="dim"))
+    for line in table.unpaired_lines(lambda name: _NAMES.get(name, name)):
+        console.print(Text(f"  {line}"))
+    if rows:
+        damping = [f"{_NAMES.get(k, k)} {v['damping_ratio']:.4g}"
+                   + (f" ± {v['damping_ratio_std']:.2g}" if v.get("damping_ratio_std") is not None else "")
+                   for k, v in table.methods(rows[0])]
+        console.print("damping ratio of row 1: " + ", ".join(damping))
 
 
 def _write(result, folder: Path) -> list[str]:
@@ -167,13 +181,15 @@ def register(app: typer.Typer) -> None:
         elements_across_neck: float = typer.Option(None, "--elements-across-neck",
                                                    help="FE mesh density in the hinge necks."),
         modes: int = typer.Option(4, "--modes", help="Modes per model."),
+        mode: int = typer.Option(None, "--mode", help="PRB mode (1-based) the free decay releases (default: "
+                                 "the one that dominates the output, smallest effective mass there)."),
     ) -> None:
         """Compare PRB (both hinge models), FE and measurement per mode, and free decays per period."""
         check_out_folder(out)
         result = run_comparison(file, measured, zeta=zeta, integrator=integrator, step=step, rtol=rtol,
                                 coarse_step=coarse_step, duration=duration, output=output, fem=not no_fem,
                                 fem_3d=fem_3d, elements_across_neck=elements_across_neck, modes=modes,
-                                progress=stage_printer(json_output))
+                                progress=stage_printer(json_output), mode=mode)
         files = []
         if out is not None:
             from ..outputs import output_folder

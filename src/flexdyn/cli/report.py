@@ -30,6 +30,8 @@ def register(app: typer.Typer) -> None:
                                                    help="FE mesh density in the hinge necks."),
         json_output: bool = typer.Option(False, "--json", help="Print the written files and the summary as "
                                          "JSON."),
+        mode: int = typer.Option(None, "--mode", help="PRB mode (1-based) the free decay releases (default: "
+                                 "the one that dominates the output, smallest effective mass there)."),
     ) -> None:
         """Write an HTML report comparing every method on a mechanism, with figures, tables and assumptions."""
         from ..outputs import output_folder
@@ -42,7 +44,7 @@ def register(app: typer.Typer) -> None:
         result = run_comparison(file, measured, zeta=zeta, coarse_step=coarse_step, duration=duration,
                                 output=output, fem=not no_fem, fem_3d=fem_3d,
                                 elements_across_neck=elements_across_neck,
-                                progress=stage_printer(json_output))
+                                progress=stage_printer(json_output), mode=mode)
         with output_folder(out) as staging:
             if not json_output:
                 console.print("[dim]figures and HTML ...[/dim]", markup=True)

@@ -160,6 +160,12 @@ class DynamicComparison:
         Which periods ``rows()`` reports by default (1-based, "last" for the last common one).
     velocity_unit : str
     assumptions : tuple of str
+    mode : int or None
+        The mode released (1-based, of the model the closed form solves), when a caller chose one.
+    mode_reason : str
+        Why that mode.
+    fem_mode : int or None
+        The FE mode of the FE transient (1-based), and ``fem_mode_reason`` why.
     """
 
     zeta: float
@@ -171,6 +177,10 @@ class DynamicComparison:
     velocity_unit: str = "m/s"
     assumptions: tuple[str, ...] = ()
     details: dict = field(default_factory=dict)
+    mode: int | None = None
+    mode_reason: str = ""
+    fem_mode: int | None = None
+    fem_mode_reason: str = ""
 
     @property
     def label(self) -> str:
@@ -244,10 +254,13 @@ class DynamicComparison:
         data = {"zeta": self.zeta, "damped_period": self.damped_period, "velocity_unit": self.velocity_unit,
                 "closed_form": self.closed_form.method, "numerical": self.numerical.method,
                 "periods": self.rows(), "drift_numerical": self.drift("numerical"),
-                "count": self.count, "assumptions": list(self.assumptions)}
+                "count": self.count, "assumptions": list(self.assumptions),
+                "mode": self.mode, "mode_reason": self.mode_reason}
         if self.fem is not None:
             data["fem"] = self.fem.method
             data["drift_fem"] = self.drift("fem")
+            data["fem_mode"] = self.fem_mode
+            data["fem_mode_reason"] = self.fem_mode_reason
         return data
 
     def plot(self, fig=None):
@@ -284,7 +297,8 @@ class DynamicComparison:
 
 def compare_free_decay(M, C, K, x0, v0, output, t_end: float, integrator: Integrator | None = None,
                        fem_response=None, periods=DEFAULT_PERIODS, velocity_unit: str = "m/s",
-                       assumptions: tuple[str, ...] = ()) -> DynamicComparison:
+                       assumptions: tuple[str, ...] = (), *, mode: int | None = None, mode_reason: str = "",
+                       fem_mode: int | None = None, fem_mode_reason: str = "") -> DynamicComparison:
     """Compare the velocity peaks of the closed form and a numerical integration of M q'' + C q' + K q = 0.
 
     Parameters
@@ -304,6 +318,12 @@ def compare_free_decay(M, C, K, x0, v0, output, t_end: float, integrator: Integr
         the FE modes), compared against the same closed form.
     periods : sequence
         Periods for ``rows()``.
+    velocity_unit : str
+    assumptions : tuple of str
+        Added to the comparison's assumptions.
+    mode, mode_reason, fem_mode, fem_mode_reason
+        Which mode the free decay released and why (1-based), and which FE mode the FE transient did; carried
+        into ``to_dict()`` (``flexdyn compare --json``).
     """
     if not t_end > 0:
         raise InputError(f"duration = {t_end!r} s, must be > 0")
@@ -333,7 +353,9 @@ def compare_free_decay(M, C, K, x0, v0, output, t_end: float, integrator: Integr
                              velocity_peaks(numerical, t_end, sign), fem_peaks, tuple(periods), velocity_unit,
                              notes, {"t_end": t_end, "integrator": integrator,
                                     "responses": {"closed_form": exact, "numerical": numerical,
-                                                  "fem": fem_response}})
+                                                  "fem": fem_response}},
+                             mode, mode_reason, fem_mode if fem_response is not None else None,
+                             fem_mode_reason if fem_response is not None else "")
 
 
 def _excited_zeta(exact: ExactLinearResponse) -> float:

@@ -24,7 +24,7 @@ import scipy.linalg
 from ..errors import InputError
 from ..results import ModalResult
 from .dynamic import DEFAULT_PERIODS, DynamicComparison, compare_free_decay, modal_damping_matrix
-from .modes import ModeComparison, combine_measured, compare_modes
+from .modes import MATCH_RATIO, ModeComparison, combine_measured, compare_modes
 from .responses import Integrator, modal_superposition
 
 __all__ = ["MechanismComparison", "compare_mechanism", "free_decay_duration", "measured_modal_result",
@@ -76,6 +76,7 @@ class MechanismComparison:
             "reference": self.modes.reference,
             "modes": self.modes.rows(),
             "unmatched": self.modes.unmatched,
+            **self.modes.to_dict(),
             "output": self.output,
             "periods": periods,
             "dynamics": [d.to_dict() for d in self.dynamics],
@@ -159,7 +160,7 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
                       fem_options: dict | None = None, zetas=None, output: str | None = None,
                       integrators=None, duration: float | None = None, amplitude: float | None = None,
                       periods=DEFAULT_PERIODS, modes: int = 4, fem_mesh=None, fem_idealizations=None,
-                      progress=None) -> MechanismComparison:
+                      progress=None, mode: int | None = None) -> MechanismComparison:
     """Compare every method on ``mechanism``.
 
     Parameters
@@ -190,6 +191,10 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
         Which FE sources to run, e.g. ``("fem",)`` for plane stress only (default: plane stress and strain).
     progress : callable, optional
         ``progress(message)`` before each stage.
+    mode : int, optional
+        The PRB mode (1-based, among the ``modes`` compared) the free decay releases; default the mode that
+        dominates the output port (smallest effective mass there). The FE transient releases the FE mode paired
+        with it by shape.
     """
     from .. import prb
 
@@ -199,6 +204,9 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
     say("PRB model")
     models["prb"] = prb.build(mechanism, hinge_model="prb")
     modal["prb"] = prb.modal(models["prb"])
+    channel = output_channel(mechanism, models["prb"], output)
+    chosen = _decayed_mode(_first_modes(modal["prb"], modes), channel, models["prb"].port_units.get(channel, "m"),
+                           mode)  # a bad --mode fails here, before the FE
     if mechanism.lumped is None:
         try:
             models["prb_compliance"] = prb.build(mechanism, hinge_model="compliance")
@@ -228,55 +236,121 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
 
     say("free decays")
     model = models["prb"]
-    channel = output_channel(mechanism, model, output)
     unit = model.port_units.get(channel, "m")
     amplitude = amplitude if amplitude is not None else (1e-3 if unit == "rad" else 1e-4)
     row = np.asarray(model.ports[channel], dtype=float)
-    excited = _first_moving_mode(np.asarray(modal["prb"].port_shapes[channel]))
-    if excited > 0:
-        notes.append(f"free decay of PRB mode {excited + 1}: the lower modes do not move the output {channel}")
+    excited, reason = chosen
+    notes.append(f"free decay of PRB mode {excited + 1}: {reason}")
     if zetas is None:
-        prb_zeta = float(modal["prb"].damping_ratios[excited])
-        if "measured" in modal and np.isfinite(modal["measured"].damping_ratios).any():
-            zetas = [float(modal["measured"].damping_ratios[0])]
-            notes.append("free decay at the measured damping ratio of the first measured mode")
-        elif prb_zeta > 0:
-            zetas = [prb_zeta]
-            notes.append(f"free decay at the PRB model's damping ratio of that mode ({model.damping})")
-        else:
-            zetas = [0.01]
-            notes.append("no damping given: the free decay assumes zeta = 0.01")
+        zetas = _decay_zetas(table, modal, excited, model.damping, notes)
     shape = np.asarray(modal["prb"].shapes)[:, excited]
-    scale = -amplitude / float(row @ shape)
-    x0 = scale * shape
-    dynamics = []
-    fem_mode = modal.get("fem")
-    fem_index = None
-    if fem_mode is not None and channel in fem_mode.port_shapes:
-        fem_index = _first_moving_mode(np.asarray(fem_mode.port_shapes[channel]))
+    x0 = -amplitude / float(row @ shape) * shape
+    fem_index, fem_reason = _fem_partner(table, excited, modal.get("fem"), channel)
+    if fem_reason:
+        notes.append(f"FE transient: {fem_reason}")
     omega_max = float(np.sqrt(np.abs(scipy.linalg.eigvals(model.K, model.M)).max()))
     shortest = 2 * np.pi / omega_max if omega_max > 0 and np.isfinite(omega_max) else None
+    dynamics = []
     for zeta in zetas:
         f1 = float(modal["prb"].frequencies[excited])
         t_end = duration or free_decay_duration(f1, zeta, shortest_period=shortest)
         C = modal_damping_matrix(model.M, model.K, zeta)
         fem_response = None
         if fem_index is not None:
+            fem_mode = modal["fem"]
             phi = float(fem_mode.port_shapes[channel][fem_index])
             f_fem = float(fem_mode.frequencies[fem_index])
             fem_response = modal_superposition([f_fem], [zeta], [phi], [-amplitude / phi],
-                                               method=f"FE transient: modal superposition of FE mode "
-                                                      f"{fem_index + 1} ({f_fem:.5g} Hz), exact in time")
+                                               method=f"modal superposition of FE mode {fem_index + 1} "
+                                                      f"({f_fem:.5g} Hz), exact in time")
         for integrator in integrators:
             dynamics.append(compare_free_decay(
                 model.M, C, model.K, x0, np.zeros_like(x0), row, t_end, integrator, fem_response, periods,
                 f"{unit}/s",
                 (f"free decay of PRB mode {excited + 1} released from rest, output {channel} at {-amplitude:g} {unit}",
-                 f"modal damping zeta = {zeta:.6g} on every mode", f"duration {t_end:.4g} s")))
+                 f"modal damping zeta = {zeta:.6g} on every mode", f"duration {t_end:.4g} s"),
+                mode=excited + 1, mode_reason=reason,
+                fem_mode=None if fem_index is None else fem_index + 1, fem_mode_reason=fem_reason))
     assumptions = tuple(dict.fromkeys(
-        [*notes, *(f"{name}: {a}" for name, result in modal.items() for a in result.assumptions)]))
+        [*notes, *table.notes, *(f"{name}: {a}" for name, result in modal.items() for a in result.assumptions)]))
     return MechanismComparison(mechanism, table, tuple(dynamics), models, modal, identification, skipped,
-                               channel, assumptions, {"amplitude": amplitude, "zetas": list(zetas)})
+                               channel, assumptions, {"amplitude": amplitude, "zetas": list(zetas),
+                                                      "mode": excited + 1, "mode_reason": reason})
+
+
+def _mass_text(value: float, unit: str) -> str:
+    """An effective mass (port in m) or inertia (port in rad) with its unit, in a readable scale."""
+    if not np.isfinite(value):
+        return "infinite (the mode does not move it)"
+    if unit == "rad":
+        return f"{value:.4g} kg m^2"
+    return f"{value * 1e3:.4g} g" if value < 1.0 else f"{value:.4g} kg"
+
+
+def _decayed_mode(result: ModalResult, channel: str, unit: str, mode: int | None = None) -> tuple[int, str]:
+    """The PRB mode the free decay releases (0-based) and why: ``mode`` (1-based) if given, else the mode that
+    dominates the output, the smallest effective mass there."""
+    mass = np.asarray(result.effective_mass[channel], dtype=float)
+    count = mass.size
+    if mode is not None:
+        if not 1 <= mode <= count:
+            raise InputError(f"mode {mode} (--mode): the free decay releases a PRB mode, numbered 1 to {count} "
+                             f"here (the modes compared, see --modes)")
+        if not np.isfinite(mass[mode - 1]):
+            moving = [str(k + 1) for k in range(count) if np.isfinite(mass[k])]
+            raise InputError(f"mode {mode} (--mode): PRB mode {mode} does not move the output {channel}; the "
+                             f"modes that do: {', '.join(moving) or 'none'}")
+        return mode - 1, (f"chosen with --mode {mode} (effective mass at {channel} "
+                          f"{_mass_text(mass[mode - 1], unit)})")
+    if not np.isfinite(mass).any():
+        raise InputError(f"no PRB mode moves the output port {channel}: choose another --output")
+    index = int(np.argmin(np.where(np.isfinite(mass), mass, np.inf)))
+    others = [f"mode {k + 1} {_mass_text(mass[k], unit)}" for k in range(count) if k != index]
+    reason = (f"it dominates the port {channel}, the smallest effective mass there "
+              f"({_mass_text(mass[index], unit)}")
+    return index, reason + (f"; {', '.join(others)})" if others else ")")
+
+
+def _fem_partner(table, excited: int, fem_result: ModalResult | None, channel: str) -> tuple[int | None, str]:
+    """The FE mode the FE transient releases: the one paired by shape with the decayed PRB mode, else (no
+    pair) the FE mode dominating the output; None when there is no FE or it has no such port."""
+    if fem_result is None or channel not in fem_result.port_shapes:
+        return None, ""
+    mass = np.asarray(fem_result.effective_mass.get(channel, []), dtype=float)
+    row = table.row_of("prb", excited)
+    index = int(table.matches["fem"][row]) if row is not None and "fem" in table.matches else -1
+    if index >= 0 and np.isfinite(mass[index]) and abs(float(fem_result.port_shapes[channel][index])) > 0:
+        mac = table.macs["fem"][row]
+        how = f"MAC {mac:.2f}" if np.isfinite(mac) else "matched by order"
+        return index, f"FE mode {index + 1}, the partner of PRB mode {excited + 1} ({how})"
+    finite = np.isfinite(mass) & (np.abs(np.asarray(fem_result.port_shapes[channel], dtype=float)) > 0)
+    if not finite.any():
+        return None, f"no FE mode moves the output {channel}: no FE transient"
+    index = int(np.argmin(np.where(finite, mass, np.inf)))
+    return index, (f"PRB mode {excited + 1} has no FE partner (MAC below the threshold): FE mode {index + 1}, "
+                   f"the smallest FE effective mass at {channel}")
+
+
+def _decay_zetas(table, modal, excited: int, damping: str, notes: list) -> list[float]:
+    """The damping ratio of the free decay: the measured mode on the decayed PRB mode's row, else the PRB
+    model's ratio of that mode, else 0.01; the choice is added to ``notes``."""
+    measured = modal.get("measured")
+    row = table.row_of("prb", excited)
+    if measured is not None:
+        index = int(table.matches["measured"][row]) if row is not None else -1
+        zeta = float(measured.damping_ratios[index]) if index >= 0 else float("nan")
+        if np.isfinite(zeta):
+            notes.append(f"free decay at the measured damping ratio of the measured mode at "
+                         f"{float(measured.frequencies[index]):.5g} Hz, matched to PRB mode {excited + 1}")
+            return [zeta]
+        notes.append(f"no measured mode matches PRB mode {excited + 1} (within a factor of "
+                     f"{MATCH_RATIO:g} in frequency): the measured damping is not used for the free decay")
+    prb_zeta = float(modal["prb"].damping_ratios[excited])
+    if prb_zeta > 0:
+        notes.append(f"free decay at the PRB model's damping ratio of that mode ({damping})")
+        return [prb_zeta]
+    notes.append("no damping given: the free decay assumes zeta = 0.01")
+    return [0.01]
 
 
 def in_plane_modes(model, result: ModalResult, count: int) -> ModalResult:
@@ -285,6 +359,8 @@ def in_plane_modes(model, result: ModalResult, count: int) -> ModalResult:
     A mode is in-plane when most of its squared nodal motion is the mid-plane-symmetric in-plane part; the others
     (out-of-plane bending, torsion) are listed in ``details["out_of_plane_frequencies"]``.
     """
+    import dataclasses
+
     from scipy.spatial import cKDTree
 
     shapes = np.asarray(model.expand(np.asarray(result.shapes)))  # (nodes, 3, modes)
@@ -305,36 +381,25 @@ def in_plane_modes(model, result: ModalResult, count: int) -> ModalResult:
                                                                np.asarray(result.frequencies)[out_of_plane]]}
     notes = (*reduced.assumptions, "3D: out-of-plane modes set aside for the comparison with planar models "
              "(see out_of_plane_frequencies)")
-    return ModalResult(reduced.frequencies, reduced.damping_ratios, reduced.shapes, reduced.port_shapes,
-                       reduced.effective_mass, reduced.model, notes, details)
+    return dataclasses.replace(reduced, assumptions=notes, details=details)
 
 
 def _select_modes(result: ModalResult, index) -> ModalResult:
+    """The modes ``index`` of ``result``, keeping the model it came from (for shapes by body) and the kinds."""
+    import dataclasses
+
     index = np.asarray(index, dtype=int)
-    return ModalResult(np.asarray(result.frequencies)[index], np.asarray(result.damping_ratios)[index],
-                       None if result.shapes is None else np.asarray(result.shapes)[:, index],
-                       {k: np.asarray(v)[index] for k, v in result.port_shapes.items()},
-                       {k: np.asarray(v)[index] for k, v in result.effective_mass.items()},
-                       result.model, result.assumptions, result.details)
-
-
-#: A mode "moves" a port when its mass-normalised port motion is above this fraction of the largest among the
-#: modes (an effective mass at most 10^6 times the smallest). In a symmetric FE mechanism a mode that should not
-#: move the output still does so by mesh asymmetry, about 1e-5 of the others (the bridge amplifier's first mode);
-#: the 1e-6 used before picked that mode for the FE free decay, a different mode from the PRB's.
-MOVING_MODE_FRACTION = 1e-3
-
-
-def _first_moving_mode(port_shape: np.ndarray, fraction: float = MOVING_MODE_FRACTION) -> int:
-    """Index of the lowest mode that moves the port (more than ``fraction`` of the largest port motion)."""
-    magnitude = np.abs(port_shape)
-    if magnitude.size == 0 or not magnitude.max() > 0:
-        raise InputError("no mode moves the output port: choose another --output")
-    return int(np.flatnonzero(magnitude > fraction * magnitude.max())[0])
+    kinds = tuple(result.kinds[i] for i in index if i < len(result.kinds)) if result.kinds else ()
+    return dataclasses.replace(
+        result, frequencies=np.asarray(result.frequencies)[index],
+        damping_ratios=np.asarray(result.damping_ratios)[index],
+        shapes=None if result.shapes is None else np.asarray(result.shapes)[:, index],
+        port_shapes={k: np.asarray(v)[index] for k, v in result.port_shapes.items()},
+        effective_mass={k: np.asarray(v)[index] for k, v in result.effective_mass.items()}, kinds=kinds)
 
 
 def _first_modes(result: ModalResult, count: int) -> ModalResult:
-    return _select_modes(result, np.arange(count))
+    return _select_modes(result, np.arange(min(count, len(result.frequencies))))
 
 
 def _reuse_mesh(fmesh, mechanism):

@@ -115,10 +115,10 @@ def _hinge_section(doc: HtmlDocument, comparison) -> dict:
 def _modes_section(doc: HtmlDocument, comparison) -> None:
     table = comparison.modes
     section = doc.section("Natural frequencies and mode shapes")
-    names = list(table.sources)
-    headers = ["mode", *[f"{pretty(name)} (Hz)" for name in names]]
+    names = table.columns  # a measurement that matched no mode gets a note, not a column of dashes
+    headers = ["row", *[f"{pretty(name)} (Hz)" for name in names]]
     rows, damping = [], []
-    for entry in table.rows():
+    for number, entry in enumerate(table.rows()):
         row, zeta_row = [entry["mode"]], [entry["mode"]]
         for name in names:
             item = entry.get(name)
@@ -126,20 +126,19 @@ def _modes_section(doc: HtmlDocument, comparison) -> None:
                 row.append(None)
                 zeta_row.append(None)
                 continue
-            row.append(table.frequency_text(name, item))
+            row.append(f"{table.frequency_text(name, item)}; {table.pairing_text(name, item, number)}")
             zeta = f"{item['damping_ratio']:.4g}"
             if item.get("damping_ratio_std") is not None and np.isfinite(item["damping_ratio_std"]):
                 zeta += f" ± {item['damping_ratio_std']:.2g}"
             zeta_row.append(zeta)
         rows.append(row)
         damping.append(zeta_row)
-    notes = [f"in brackets: (f - f_ref) / f_ref with f_ref = {pretty(table.reference)}",
-             "model modes are matched by order, measured modes to the nearest model frequency (within a factor "
-             "1.5)"]
-    notes += [f"{pretty(name)}: unmatched modes at " + ", ".join(f"{f:.5g} Hz" for f in found)
-              for name, found in table.unmatched.items()]
-    section.table(headers, rows, caption="Undamped natural frequencies of every method", notes=notes)
-    section.table(["mode", *[pretty(name) for name in names]], damping, caption="Damping ratios",
+    notes = [f"in brackets: (f - f_ref) / f_ref with f_ref = {pretty(table.reference)}; each cell names the "
+             "mode of that method on the row and its MAC against the row's PRB mode (or PRB-compliance mode "
+             "where the PRB has none)", *table.notes, *table.unpaired_lines(pretty)]
+    section.table(headers, rows, caption="Undamped natural frequencies of every method, modes paired by shape",
+                  notes=notes)
+    section.table(["row", *[pretty(name) for name in names]], damping, caption="Damping ratios",
                   notes=["models: the damping of the description (modal ratios); measured: identified, "
                          "± one standard deviation"])
     if comparison.skipped:
@@ -194,6 +193,7 @@ def _dynamics_sections(doc: HtmlDocument, comparison) -> None:
         "finding on the continuous output otherwise). Time errors are fractions of the damped period T_d. Two "
         "exact solutions of the same model agree to round-off; an integrator's phase error, or another model's "
         "different frequency, shows as a time error growing linearly with k (the drift).")
+    table_section.items(_decayed_mode_lines(comparison), "The mode released")
     for dyn in comparison.dynamics:
         _dynamic_table(table_section, dyn, unit, scale, shown)
     if comparison.dynamics:
@@ -201,6 +201,19 @@ def _dynamics_sections(doc: HtmlDocument, comparison) -> None:
                              "Errors against the closed form at every period: a flat line at round-off is two "
                              "exact solutions agreeing; a rising line is a phase error (integrator) or a "
                              "frequency difference (another model).")
+
+
+def _decayed_mode_lines(comparison) -> list[str]:
+    """Which PRB mode the free decays release and why, and which FE mode the FE transient does."""
+    lines = []
+    for dyn in comparison.dynamics:
+        if dyn.mode is None:
+            continue
+        f = float(comparison.modal["prb"].frequencies[dyn.mode - 1])
+        lines.append(f"PRB mode {dyn.mode} ({f:.5g} Hz): {dyn.mode_reason}")
+        if dyn.fem_mode_reason:
+            lines.append(f"FE transient: {dyn.fem_mode_reason}")
+    return list(dict.fromkeys(lines))
 
 
 def _dynamic_table(section: Section, dyn, unit: str, scale: float, shown: str, name: str = "") -> None:
@@ -276,7 +289,7 @@ def mechanism_document(comparison) -> tuple[HtmlDocument, dict]:
     summary = doc.section("Summary")
     lines = []
     for entry in comparison.modes.rows()[:3]:
-        parts = [f"{pretty(name)} {item['frequency']:.5g} Hz" for name, item in entry.items() if name != "mode"]
+        parts = [f"{pretty(name)} {item['frequency']:.5g} Hz" for name, item in comparison.modes.methods(entry)]
         lines.append(f"mode {entry['mode']}: " + ", ".join(parts))
     for dyn in comparison.dynamics:
         rows = dyn.rows()

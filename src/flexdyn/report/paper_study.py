@@ -92,7 +92,7 @@ class PaperStudy:
                          "accelerometer-loaded frequency)")
         rows = self.lever.modes.rows()[0]
         lines.append("lever 1:3, mode 1: " + ", ".join(f"{pretty(k)} {v['frequency']:.5g} Hz"
-                                                       for k, v in rows.items() if k != "mode"))
+                                                       for k, v in rows.items() if isinstance(v, dict)))
         acc = self.accelerometer
         lines.append(f"accelerometer mass for {acc['target_frequency']:g} Hz at the output: "
                      f"{acc['mass'] * 1e3:.4g} g (PRB {acc['frequency_prb']:.4g} Hz, FE "
