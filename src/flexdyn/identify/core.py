@@ -56,6 +56,8 @@ METHODS = ("auto", "nls", "pencil", "logdec", "logdec-paper", "logdec-regression
 SINGLE_MODE = ("logdec", "logdec-paper", "logdec-regression", "hilbert", "half-power")
 MAX_CANDIDATES = 40  # modes fitted jointly at most (cost grows as N K^2)
 MAX_ZETA = 0.3  # heavier damping than this is not a resonance a free decay can show in a few cycles
+ONSET_FRACTION = 0.25  # onset moved by this fraction of the highest reported mode's period, either way
+MIN_ONSET_SHIFT = 3  # samples, at least
 
 
 # --------------------------------------------------------------------------------------------- band-pass
@@ -175,7 +177,7 @@ def _screen(sigma, omega, amplitude, duration, dt, band):
             if z <= 0.1:
                 nuisance.append(k)
             else:
-                dropped.append(DroppedMode(f, z, amp, "outside --band"))
+                dropped.append(DroppedMode(f, z, amp, "outside --band", category="out-of-band"))
         else:
             keep.append(k)
     return keep, nuisance, dropped
@@ -283,7 +285,8 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
     top = max(energy[k] for k in keep)
     for k in [k for k in nuisance if energy[k] < 1e-3 * top]:
         f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
-        dropped.append(DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])), "outside --band"))
+        dropped.append(DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])), "outside --band",
+                                   category="out-of-band"))
     nuisance = [k for k in nuisance if energy[k] >= 1e-3 * top]
     if len(keep) + len(nuisance) > MAX_CANDIDATES:
         ranked = sorted(list(keep) + list(nuisance), key=lambda k: -energy[k])
@@ -349,21 +352,29 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
     noise_std = residual_std * white_factor
     gain = np.ones(len(sigma)) if band is None else band.gain(omega / (2 * np.pi))
     modes = _modes_from_fit(t, sigma, omega, a, b, noise_std, gain, shift)
+    if band is not None:
+        # the fit moves poles: a term started in the band can end outside it (and is then not reported either)
+        is_nuisance = is_nuisance | ~band.contains(np.array([m.frequency for m in modes]))
+        if is_nuisance.all():
+            raise InputError(f"no decaying mode in band {band.band[0]:g}-{band.band[1]:g} Hz after the fit: "
+                             f"every term converged outside it")
     for k in np.nonzero(is_nuisance)[0]:
         m = modes[k]
         dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
-                                   "outside --band: fitted jointly as a nuisance mode, not reported"))
+                                   "outside --band: fitted jointly as a nuisance mode, not reported",
+                                   category="out-of-band fitted"))
     # Real structures are not exactly sums of damped sinusoids; at high SNR the BIC keeps small terms that model
     # that mismatch. They stay in the fit but are reported only above a stated share of the top energy.
     energies = np.array([_energy(m.amplitude, m.decay_rate, duration) for m in modes])
     top = max(energies[k] for k in range(len(modes)) if not is_nuisance[k])
+    hidden = is_nuisance.copy()
     for k, m in enumerate(modes):
-        if not is_nuisance[k] and energies[k] < min_relative_energy * top:
-            is_nuisance[k] = True
+        if not hidden[k] and energies[k] < min_relative_energy * top:
+            hidden[k] = True
             dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
                                        f"energy below {min_relative_energy:g} of the strongest mode: fitted, "
                                        f"not reported"))
-    reported = [m for k, m in enumerate(modes) if not is_nuisance[k]]
+    reported = [m for k, m in enumerate(modes) if not hidden[k]]
     reported.sort(key=lambda m: m.frequency)
     criterion = (
         f"pencil start: {criterion}; " + ("modes kept by BIC (N ln RSS + 4 ln N per mode)" if n_modes is None
@@ -489,14 +500,19 @@ def identify(
     bootstrap: int = 40,
     seed: int = 0,
     min_relative_energy: float = 1e-4,
+    force=None,
+    onset_uncertainty: bool = True,
 ) -> IdentificationResult:
     """Identify frequency and damping of the modes in a free-decay record.
 
     Parameters
     ----------
     data : Record or array
-        A :class:`~.record.Record` (from :func:`~.readers.read_record` or :mod:`.synthetic`) or raw samples
-        (then ``dt`` is required; the samples are treated as a response with no force channel).
+        A :class:`~.record.Record` (from :func:`~.readers.read_record` or :mod:`.synthetic`) or samples in
+        memory, read by :func:`~.readers.record_from_array` with the roles a file of them gets: a 1-D array is
+        the response (``dt`` required; ``force`` its force channel, if any), a 2-D array is read like the same
+        array saved as NPY (time, force and response channels), so it gives what ``read_record`` of that file
+        gives.
     method : str
         ``auto`` (= ``nls``), ``nls``, ``pencil``, ``logdec`` (n periods), ``logdec-paper`` (single period,
         the paper's Eq. 13-14), ``logdec-regression``, ``hilbert`` or ``half-power``.
@@ -511,6 +527,12 @@ def identify(
     min_relative_energy : float
         Modes whose decay energy ``A^2 / 4 sigma`` is below this share of the strongest are fitted but listed
         in ``dropped`` rather than reported (model-mismatch terms of real structures).
+    force : array, optional
+        Force samples beside a 1-D response (the onset is then the end of the force pulse).
+    onset_uncertainty : bool
+        For ``nls`` and ``pencil``: run the identification again with the onset moved a quarter period of the
+        highest reported mode (at least 3 samples) either way and add the spread of the estimates, less what the
+        noise alone explains, to the CRLB in quadrature (``*_std_onset``; ``*_std_crlb`` keeps the bound).
 
     Examples
     --------
@@ -526,7 +548,7 @@ def identify(
     # on one thread).
     with threadpool_limits(limits=1, user_api="blas"):
         return _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed,
-                         min_relative_energy)
+                         min_relative_energy, force, onset_uncertainty)
 
 
 def _sample_interval(dt) -> float:
@@ -542,7 +564,8 @@ def _sample_interval(dt) -> float:
     return value
 
 
-def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed, min_relative_energy):
+def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed, min_relative_energy, force,
+              onset_uncertainty):
     if method not in METHODS:
         raise InputError(f"--method {method!r}: must be one of {', '.join(METHODS)}")
     if modes is not None and not 1 <= modes <= MAX_CANDIDATES:
@@ -552,13 +575,17 @@ def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap,
 
         record = data
         check_sample_interval(record.dt, record.name)
+        if force is not None:
+            raise InputError(f"{record.name}: force= is for raw samples; a Record carries its own force channel")
     else:
-        from .readers import check_record, numeric_samples
+        from .readers import record_from_array
 
-        record = check_record(Record(signal=numeric_samples(data, "identify: the samples"), dt=_sample_interval(dt),
-                                     quantity=quantity or "acceleration"))
+        two_d = np.ndim(data) == 2 or getattr(np.asarray(data).dtype, "names", None)
+        record = record_from_array(data, dt=None if (two_d and dt is None) else _sample_interval(dt), force=force,
+                                   quantity=quantity, source="identify")
     try:
-        return _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy)
+        return _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy,
+                                onset_uncertainty)
     except InputError as error:
         # the estimators do not know the file: name it, so that a batch of records says which one failed
         if str(error).startswith(record.name):
@@ -566,7 +593,122 @@ def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap,
         raise InputError(f"{record.name}: {error}") from None
 
 
-def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy):
+def _fit_input(y, dt, band_filter):
+    """(samples, their interval, time from the segment start to the first of them, white-noise factor) that a
+    multi-mode fit takes: the segment itself, or band-passed, cut by the filter transient and decimated."""
+    if band_filter is None:
+        return y, dt, 0.0, 1.0
+    return (band_filter.apply(y, decimate=True), dt * band_filter.stride, band_filter.skip * dt,
+            band_filter.decimated_white_factor)
+
+
+def onset_shift(modes, dt: float) -> int:
+    """Samples by which the onset is moved either way for the onset uncertainty: a quarter period of the
+    highest reported mode, at least :data:`MIN_ONSET_SHIFT` (an impact's pulse lasts about a period of the highest
+    mode it excites, so this is the scale on which its end is uncertain)."""
+    highest = max(m.frequency for m in modes)
+    return max(MIN_ONSET_SHIFT, round(ONSET_FRACTION / (highest * dt)))
+
+
+def _refit(record, detrend, band, method, n_modes, min_relative_energy, shift_samples):
+    """The modes reported when the whole identification (pencil start, model order, fit, CRLB) is run again with
+    the onset moved by ``shift_samples``."""
+    prepared = prepare(record, detrend=detrend, trim=False, onset_shift=shift_samples)
+    band_filter = None if band is None else _Band(band, prepared.dt, prepared.segment.size)
+    y, dt, shift, white_factor = _fit_input(prepared.segment, prepared.dt, band_filter)
+    return _multi_mode(y, dt, method, band_filter, n_modes, shift, white_factor, min_relative_energy)[0]
+
+
+def _match(modes, others) -> list:
+    """For each of ``modes`` the nearest of ``others`` in frequency, or ``None`` when it is farther than 0.5 % or
+    than half the distance to the nearest other mode of ``modes`` (a close pair stays two)."""
+    frequencies = np.array([m.frequency for m in modes])
+    candidates = np.array([m.frequency for m in others])
+    matched = []
+    for j, f in enumerate(frequencies):
+        gap = np.min(np.abs(np.delete(frequencies, j) - f)) if frequencies.size > 1 else np.inf
+        if candidates.size == 0:
+            matched.append(None)
+            continue
+        k = int(np.argmin(np.abs(candidates - f)))
+        matched.append(others[k] if abs(candidates[k] - f) <= min(0.005 * f, 0.5 * gap) else None)
+    return matched
+
+
+def _excess_spread(values, stds) -> float:
+    """The spread of estimates over onset choices beyond what the noise alone makes (``nan`` if < 2 values).
+
+    The estimates come from nested sample sets (a later onset keeps a subset of the samples); for an efficient
+    estimator the covariance of two of them is the smaller variance (Hausman), so white noise alone gives an
+    expected sample variance ``(sum v_i - sum_ij min(v_i, v_j) / n) / (n - 1)``. What the onset choice adds is the
+    observed sample variance beyond that, clipped at 0.
+    """
+    keep = np.isfinite(values) & np.isfinite(stds)
+    values, variances = np.asarray(values)[keep], np.square(np.asarray(stds)[keep])
+    n = values.size
+    if n < 2:
+        return float("nan")
+    expected = (variances.sum() - np.minimum.outer(variances, variances).sum() / n) / (n - 1)
+    return float(np.sqrt(max(float(np.var(values, ddof=1)) - expected, 0.0)))
+
+
+def _with_onset_uncertainty(modes, record, options, dt, assumptions, warnings):
+    """The reported modes with their onset uncertainty added in quadrature to the CRLB (see ``identify``)."""
+    q = onset_shift(modes, dt)
+    runs = []
+    for k in (-q, q):
+        try:
+            runs.append(_match(modes, _refit(record, *options, k)))
+        except InputError:
+            continue  # e.g. too few samples left, or no mode: that shift gives no estimate
+    assumptions.append(
+        f"uncertainty: std = sqrt(std_CRLB^2 + std_onset^2); std_onset from the identification run again with the "
+        f"onset moved by {q} samples ({q * dt:.3g} s, a quarter period of the highest reported mode) either way "
+        f"(modes matched within 0.5 % and half the distance to a neighbour), less the share of their spread that "
+        f"the noise alone explains"
+    )
+    updated = []
+    for j, m in enumerate(modes):
+        found = [m] + [run[j] for run in runs if run[j] is not None]
+        if len(runs) and len(found) == 1:
+            warnings.append(f"the mode at {m.frequency:.5g} Hz is not found again when the onset moves by {q} "
+                            f"samples either way: it may be a term of the fit rather than a mode")
+        f_onset = _excess_spread([x.frequency for x in found], [x.frequency_std for x in found])
+        z_onset = _excess_spread([x.damping_ratio for x in found], [x.damping_ratio_std for x in found])
+        if not (np.isfinite(f_onset) and np.isfinite(z_onset)):
+            updated.append(m)  # not assessed: the CRLB alone, and uncertainty says "crlb"
+            continue
+        updated.append(replace(
+            m, frequency_std=float(np.hypot(m.frequency_std, f_onset)),
+            damping_ratio_std=float(np.hypot(m.damping_ratio_std, z_onset)),
+            frequency_std_crlb=m.frequency_std, damping_ratio_std_crlb=m.damping_ratio_std,
+            frequency_std_onset=f_onset, damping_ratio_std_onset=z_onset, uncertainty="crlb+onset",
+        ))
+    return updated
+
+
+def _check_decay(method_used, modes_found, record, band_filter, dt, warnings):
+    """Refuse a multi-mode fit whose damping is indistinguishable from zero; warn for a single-mode estimator."""
+    if method_used not in SINGLE_MODE and all(not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes_found):
+        listing = ", ".join(f"{m.frequency:.4g} Hz zeta {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g}"
+                            for m in modes_found[:4])
+        listing += f", and {len(modes_found) - 4} more" if len(modes_found) > 4 else ""
+        hint = "" if band_filter is None else _band_hint(band_filter, dt, record.duration)
+        raise InputError(f"{record.name}: no decay: the damping is not distinguishable from zero ({listing}){hint}")
+    if method_used in SINGLE_MODE:
+        for m in modes_found:
+            if not (m.damping_ratio > 2 * m.damping_ratio_std):
+                # the peak/envelope estimators can return zeta <= 0 from noisy peaks: say so, do not refuse,
+                # since showing how bad e.g. the paper's estimator is on a record is a legitimate use
+                warnings.append(
+                    f"{method_used}: zeta = {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g} at "
+                    f"{m.frequency:.5g} Hz is not distinguishable from zero (or negative): this estimator "
+                    f"cannot resolve the decay here; use --method nls"
+                )
+
+
+def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy,
+                     onset_uncertainty=True):
     method_used = "nls" if method == "auto" else method
     # Model fits use every sample after the onset (noise-only samples cost time, not accuracy); the
     # peak- and envelope-based estimators need the record cut at the noise floor.
@@ -587,7 +729,7 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
         band_filter = _Band(band, dt, y.size)
         assumptions.append(
             f"band {band_filter.band[0]:g}-{band_filter.band[1]:g} Hz: zero-phase Butterworth band-pass, "
-            f"{band_filter.skip} samples left out at each end"
+            f"{band_filter.skip} samples left out at each end; only modes in the band are reported"
         )
     details = {}
     if method_used in SINGLE_MODE:
@@ -600,16 +742,9 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
         criterion = "single mode: the strongest spectral peak" + (" in the band" if band_filter else "")
         fit_start, fit_stop = prepared.time_origin, prepared.time_origin + y.size * dt
     else:
-        fit_dt = dt
-        if band_filter is not None:
-            # filtered, then decimated: the band-limited decay needs only 2.5 samples per period of HI
-            analysed = band_filter.apply(y, decimate=True)
-            shift, white_factor = band_filter.skip * dt, band_filter.decimated_white_factor
-            fit_dt = dt * band_filter.stride
-            if band_filter.stride > 1:
-                assumptions.append(f"band-passed decay decimated by {band_filter.stride} for the fit")
-        else:
-            analysed, shift, white_factor = y, 0.0, 1.0
+        analysed, fit_dt, shift, white_factor = _fit_input(y, dt, band_filter)
+        if band_filter is not None and band_filter.stride > 1:
+            assumptions.append(f"band-passed decay decimated by {band_filter.stride} for the fit")
         try:
             modes_found, dropped, residual_std, noise_std, fit_offset, criterion, more, details = _multi_mode(
                 analysed, fit_dt, method_used, band_filter, modes, shift, white_factor, min_relative_energy
@@ -622,22 +757,10 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
         offset = prepared.offset + fit_offset * scale
         fit_start = prepared.time_origin + shift
         fit_stop = fit_start + analysed.size * fit_dt
-    if method_used not in SINGLE_MODE and all(not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes_found):
-        listing = ", ".join(f"{m.frequency:.4g} Hz zeta {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g}"
-                            for m in modes_found[:4])
-        listing += f", and {len(modes_found) - 4} more" if len(modes_found) > 4 else ""
-        hint = "" if band_filter is None else _band_hint(band_filter, dt, record.duration)
-        raise InputError(f"{record.name}: no decay: the damping is not distinguishable from zero ({listing}){hint}")
-    if method_used in SINGLE_MODE:
-        for m in modes_found:
-            if not (m.damping_ratio > 2 * m.damping_ratio_std):
-                # the peak/envelope estimators can return zeta <= 0 from noisy peaks: say so, do not refuse,
-                # since showing how bad e.g. the paper's estimator is on a record is a legitimate use
-                warnings.append(
-                    f"{method_used}: zeta = {m.damping_ratio:.3g} +- {m.damping_ratio_std:.2g} at "
-                    f"{m.frequency:.5g} Hz is not distinguishable from zero (or negative): this estimator "
-                    f"cannot resolve the decay here; use --method nls"
-                )
+    _check_decay(method_used, modes_found, record, band_filter, dt, warnings)
+    if method_used not in SINGLE_MODE and onset_uncertainty:
+        options = (detrend, band, method_used, modes, min_relative_energy)
+        modes_found = _with_onset_uncertainty(modes_found, record, options, dt, assumptions, warnings)
     if record.duration * min(m.frequency for m in modes_found) < 3:
         warnings.append("record shorter than 3 periods of the lowest mode: its estimate is poorly conditioned")
     return IdentificationResult(
@@ -657,4 +780,5 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
         fit_stop=fit_stop,
         criterion=criterion,
         details=dict(details),
+        band=None if band_filter is None else band_filter.band,
     )

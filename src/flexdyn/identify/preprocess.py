@@ -1,10 +1,13 @@
 """From a raw record to the free-decay segment: onset, offset and trend, end at the noise floor, force checks.
 
 Onset. With a force channel the free decay starts when the (last) force pulse has ended: the first sample after
-its peak where ``|F|`` falls below 2 % of the peak. Without one, the excitation is located from the signal: a
-force pulse makes the response jump (acceleration) or kink, so the free decay starts two samples after the last
-jump (a sample-to-sample step above half the largest and above twice any step of the later oscillation)
-within half a dominant period of the largest ``|x|``; without such a jump, at the largest ``|x|``.
+its peak where ``|F|`` falls below 2 % of the peak. Without one, the excitation is located from the signal: it is
+where the response first rises above 10 % of its largest ``|x|`` (not at the largest ``|x|``, which close modes
+beating in phase can put many periods later); a force pulse makes the response jump (acceleration) or kink, so
+the free decay starts two samples after the last jump (a sample-to-sample step above half the largest and above
+twice any step of the later oscillation) within half a dominant period of the rise; without such a jump, at the
+largest ``|x|`` in that half period. ``onset_shift`` (samples) moves the onset found, for the onset-sensitivity
+refits of :func:`~.core.identify`.
 
 Offset and trend. Estimated from the pre-trigger samples when there are at least 64, else from the last 20 %
 of the record (many cycles average a decaying oscillation out); ``detrend="linear"`` fits a line through both
@@ -120,23 +123,26 @@ def find_onset(x: np.ndarray, force_check: ForceCheck | None = None, dt: float |
     if force_check is not None:
         return force_check.pulse_end_index
     x = np.asarray(x, dtype=float)
-    peak = int(np.argmax(np.abs(x - np.median(x))))
+    level = np.abs(x - np.median(x))
+    peak = int(np.argmax(level))
     if dt is None or x.size < 8:
         return peak
-    level = np.abs(x - np.median(x))
+    # the excitation is where the response first rises out of the pre-trigger (10 % of its largest |x|); the
+    # largest |x| itself can come many periods later, where close modes beat in phase
     start = int(np.argmax(level > 0.1 * level[peak]))
-    half_period = int(0.5 / (dominant_frequency(x[peak:], dt) * dt)) if x.size - peak > 8 else 1
-    stop = min(x.size - 1, peak + max(half_period, 2))
+    half_period = int(0.5 / (dominant_frequency(x[start:], dt) * dt)) if x.size - start > 8 else 1
+    stop = min(x.size - 1, start + max(half_period, 2))
     steps = np.abs(np.diff(x[start : stop + 1]))
     later = np.abs(np.diff(x[stop:]))
     if steps.size == 0 or later.size == 0:
-        return peak
-    # a jump is a step both near the largest and well above anything the free oscillation does later
+        return start
+    # a jump is a step both near the rise and well above anything the free oscillation does later
     large = np.nonzero((steps > 0.5 * steps.max()) & (steps > 2.0 * later.max()))[0]
-    if large.size == 0:
-        return peak
-    onset = start + int(large[-1]) + 2
-    return int(min(max(onset, peak), x.size - 1))
+    if large.size:
+        return int(min(start + int(large[-1]) + 2, x.size - 1))
+    # no jump stands out (modes near the sampling rate move as fast as the pulse): the largest |x| in that
+    # half period; the onset uncertainty (a quarter period either way) covers the choice
+    return start + int(np.argmax(level[start : stop + 1]))
 
 
 def _windowed_rms(x: np.ndarray, window: int) -> np.ndarray:
@@ -168,8 +174,11 @@ def signal_scale(x: np.ndarray) -> float:
     return float(np.ldexp(1.0, int(np.frexp(peak)[1]) - 1))
 
 
-def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Prepared:
-    """Find the free decay in ``record`` and remove offset (and trend); raise for records with no usable decay."""
+def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_shift: int = 0) -> Prepared:
+    """Find the free decay in ``record`` and remove offset (and trend); raise for records with no usable decay.
+
+    ``onset_shift`` moves the onset found by that many samples (negative: earlier), never before sample 0.
+    """
     scale = signal_scale(record.signal)
     x = np.asarray(record.signal, dtype=float) / scale
     dt = record.dt
@@ -181,15 +190,17 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True) -> Pre
         warnings.extend(force_check.warnings)
         assumptions.append("onset: end of the force pulse (force below 2 % of its peak)")
     else:
-        assumptions.append("onset: the largest |x| (no force channel)")
-    onset = find_onset(x, force_check, dt)
+        assumptions.append("onset: after the response's jump where it first rises above 10 % of its largest |x| "
+                           "(no force channel)")
+    onset = max(0, find_onset(x, force_check, dt) + int(onset_shift))
     level = np.abs(x - np.median(x))
-    if force_check is None and onset > 0.5 * x.size and np.mean(level[:onset] > 0.1 * level.max()) > 0.1:
-        # the onset is the largest |x|, late in the record, and the signal was already well above the noise long
-        # before it (unlike a quiet pre-trigger): it grows towards the end instead of decaying after an impact
+    peak = int(np.argmax(level))
+    if force_check is None and peak > 0.5 * x.size and np.mean(level[:peak] > 0.1 * level.max()) > 0.1:
+        # the largest |x| is late in the record, and the signal was already well above the noise long before it
+        # (unlike a quiet pre-trigger): it grows towards the end instead of decaying after an impact
         raise InputError(
-            f"{record.name}: no decay: the largest |x| is at t = {record.t0 + onset * dt:.6g} s, "
-            f"{onset / x.size:.0%} into the record; the signal grows (or is stationary) instead of decaying "
+            f"{record.name}: no decay: the largest |x| is at t = {record.t0 + peak * dt:.6g} s, "
+            f"{peak / x.size:.0%} into the record; the signal grows (or is stationary) instead of decaying "
             f"from an impact (cut the record to start at the impact)"
         )
     if x.size - onset < MIN_DECAY_SAMPLES:

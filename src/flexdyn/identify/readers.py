@@ -45,6 +45,7 @@ __all__ = [
     "detect_clipping",
     "numeric_samples",
     "read_record",
+    "record_from_array",
     "sampling_rate",
 ]
 
@@ -552,6 +553,36 @@ def _read_npy(path: Path, fs, channel, quantity) -> Record:
     names, columns = _npy_columns(array, source)
     dt = None if fs is None else 1.0 / fs
     return _assemble(source, names, [""] * len(names), columns, dt, channel, quantity)
+
+
+def record_from_array(values, dt=None, force=None, quantity: str | None = None, channel=None,
+                      source: str = "<array>") -> Record:
+    """A checked :class:`Record` from samples in memory, with the channel roles a file of them would get.
+
+    A 1-D array is the response (``force``, optional, the force channel on the same time base). A 2-D array (or
+    a structured one) is read exactly as the same array saved as NPY is by :func:`read_record`: channels along
+    the short axis, a strictly increasing first channel is time (then ``dt`` may be omitted), an impulse-like
+    channel is the force, the response is ``channel`` or the last other one. So ``identify(np.load(path), dt)``
+    and ``identify(read_record(path))`` run the same preprocessing and give the same answer.
+    """
+    array = np.asarray(values)
+    if quantity is not None and quantity not in QUANTITIES:
+        raise InputError(f"{source}: quantity {quantity!r}, must be one of {', '.join(QUANTITIES)}")
+    if array.ndim == 2 or array.dtype.names:
+        if force is not None:
+            raise InputError(f"{source}: give force= with a 1-D response only; a 2-D array holds its own channels")
+        names, columns = _npy_columns(array, source)
+        return _assemble(source, names, [""] * len(names), columns, dt, channel, quantity)
+    signal = numeric_samples(array, f"{source}: the samples")
+    if dt is None:
+        raise InputError(f"{source}: raw samples need dt (the sample interval in s)")
+    if force is not None:
+        force = numeric_samples(force, f"{source}: the force samples")
+        if force.shape != signal.shape:
+            raise InputError(f"{source}: force has shape {force.shape}, the response {signal.shape}; the force "
+                             f"channel must be sampled on the same time base")
+    return check_record(Record(signal=signal, dt=float(dt), quantity=quantity or "acceleration", source=source,
+                               force=force, channel="0" if force is None else "response"))
 
 
 def _uff_sets(path: Path, source: str) -> list[dict]:

@@ -20,8 +20,12 @@ class IdentifiedMode:
 
     ``frequency`` is the damped natural frequency in Hz (what a free decay oscillates at);
     :attr:`natural_frequency` is the undamped one, ``f / sqrt(1 - zeta^2)`` (viscous model).
-    ``*_std`` are one standard deviation: the CRLB at the fitted noise for ``nls`` and ``pencil``
-    (``uncertainty == "crlb"``), a parametric bootstrap for the other estimators.
+    ``*_std`` are one standard deviation. For ``nls`` and ``pencil`` (``uncertainty == "crlb+onset"``) they combine
+    two parts in quadrature, ``std = sqrt(std_crlb^2 + std_onset^2)``: the CRLB at the fitted noise
+    (``*_std_crlb``) and the sensitivity to the onset of the free decay (``*_std_onset``: the spread of refits
+    with the onset moved a quarter period either way, beyond what the noise alone explains). The other
+    estimators give a parametric bootstrap (``*_std_crlb`` then holds it, ``*_std_onset`` is ``None``: not
+    assessed).
     """
 
     frequency: float
@@ -32,6 +36,17 @@ class IdentifiedMode:
     phase: float
     amplitude_std: float = float("nan")
     uncertainty: str = "crlb"
+    frequency_std_crlb: float | None = None
+    damping_ratio_std_crlb: float | None = None
+    frequency_std_onset: float | None = None
+    damping_ratio_std_onset: float | None = None
+
+    def __post_init__(self):
+        # without separate parts, the whole std is the noise part (the CRLB or the bootstrap)
+        if self.frequency_std_crlb is None:
+            object.__setattr__(self, "frequency_std_crlb", self.frequency_std)
+        if self.damping_ratio_std_crlb is None:
+            object.__setattr__(self, "damping_ratio_std_crlb", self.damping_ratio_std)
 
     @property
     def natural_frequency(self) -> float:
@@ -67,17 +82,26 @@ class IdentifiedMode:
             "natural_frequency": self.natural_frequency,
             "loss_factor": self.loss_factor,
             "uncertainty": self.uncertainty,
+            "frequency_std_crlb": self.frequency_std_crlb,
+            "frequency_std_onset": self.frequency_std_onset,
+            "damping_ratio_std_crlb": self.damping_ratio_std_crlb,
+            "damping_ratio_std_onset": self.damping_ratio_std_onset,
         }
 
 
 @dataclass(frozen=True)
 class DroppedMode:
-    """A candidate that was found and not reported, and why."""
+    """A candidate that was found and not reported, and why.
+
+    ``category``: ``"out-of-band fitted"`` (outside the band, fitted jointly as a nuisance term), ``"out-of-band"``
+    (outside the band, not fitted: too weak or too damped to leak into it) or ``"other"``.
+    """
 
     frequency: float
     damping_ratio: float
     amplitude: float
     reason: str
+    category: str = "other"
 
     def to_dict(self) -> dict:
         return {
@@ -85,6 +109,7 @@ class DroppedMode:
             "damping_ratio": self.damping_ratio,
             "amplitude": self.amplitude,
             "reason": self.reason,
+            "category": self.category,
         }
 
 
@@ -111,6 +136,14 @@ class IdentificationResult:
     fit_stop: float = float("nan")
     criterion: str = ""
     details: dict = field(default_factory=dict)
+    band: tuple[float, float] | None = None
+
+    @property
+    def out_of_band(self) -> dict:
+        """How many candidates outside the band were fitted jointly (nuisance terms) and how many were not
+        fitted; none of them is reported."""
+        fitted = sum(d.category == "out-of-band fitted" for d in self.dropped)
+        return {"fitted": fitted, "not_fitted": sum(d.category == "out-of-band" for d in self.dropped)}
 
     def model(self, t: np.ndarray, quantity: str | None = None) -> np.ndarray:
         """The fitted free decay at record times ``t`` (without offset), optionally as another quantity.
@@ -148,6 +181,10 @@ class IdentificationResult:
                     phase=float(np.angle(c)),
                     amplitude_std=m.amplitude_std * ratio,
                     uncertainty=m.uncertainty,
+                    frequency_std_crlb=m.frequency_std_crlb,
+                    damping_ratio_std_crlb=m.damping_ratio_std_crlb,
+                    frequency_std_onset=m.frequency_std_onset,
+                    damping_ratio_std_onset=m.damping_ratio_std_onset,
                 )
             )
         return tuple(converted)
@@ -163,8 +200,10 @@ class IdentificationResult:
             "fit_stop": self.fit_stop,
             "residual_std": self.residual_std,
             "noise_std": self.noise_std,
+            "band": None if self.band is None else list(self.band),
             "modes": [m.to_dict() for m in self.modes],
             "dropped": [d.to_dict() for d in self.dropped],
+            "out_of_band": self.out_of_band,
             "criterion": self.criterion,
             "assumptions": list(self.assumptions),
             "warnings": list(self.warnings),
@@ -189,8 +228,9 @@ class ModeSummary:
     frequency_ci: tuple[float, float]
     records: int
     values: tuple[tuple[float, float], ...]  # (frequency, damping ratio) per record
-    damping_ratio_crlb: float  # bound on the std of the mean from the per-record bounds
+    damping_ratio_crlb: float  # bound on the std of the mean from the per-record bounds (CRLB part only)
     confidence: float = 0.95
+    damping_ratio_ci_clipped: bool = False  # the lower limit fell below 0 and was clipped there
 
     @property
     def scatter_over_bound(self) -> float:
@@ -207,6 +247,7 @@ class ModeSummary:
             "damping_ratio": self.damping_ratio,
             "damping_ratio_std": self.damping_ratio_std,
             "damping_ratio_ci": list(self.damping_ratio_ci),
+            "damping_ratio_ci_clipped": self.damping_ratio_ci_clipped,
             "damping_ratio_relative_std": self.damping_ratio_std / self.damping_ratio if self.damping_ratio else None,
             "damping_ratio_crlb_of_mean": self.damping_ratio_crlb,
             "scatter_over_bound": self.scatter_over_bound,
@@ -214,6 +255,11 @@ class ModeSummary:
             "confidence": self.confidence,
             "values": [list(v) for v in self.values],
         }
+
+
+def _std_of_mean(stds) -> float:
+    """Standard deviation of the mean of independent estimates with these standard deviations."""
+    return float(np.sqrt(np.sum(np.square(stds))) / len(stds))
 
 
 def _interval(values: np.ndarray, bound_std: float, confidence: float) -> tuple[float, float, float]:
@@ -233,7 +279,10 @@ def summarize(results, confidence: float = 0.95, tolerance: float = 0.005) -> tu
 
     Modes are matched to those of the record with the most modes by nearest frequency, within ``tolerance``
     (relative) and within half the distance to the neighbouring mode, so a close pair stays two modes. A mode
-    found in fewer than half the records is left out of the summary.
+    found in fewer than half the records is left out of the summary. With one record the interval uses its
+    whole std (CRLB and onset parts); ``damping_ratio_crlb`` (and ``scatter_over_bound``) the CRLB part alone.
+    A damping ratio is positive: a lower confidence limit below 0 is clipped at 0
+    (``damping_ratio_ci_clipped``).
     """
     results = list(results)
     if not results:
@@ -263,22 +312,24 @@ def summarize(results, confidence: float = 0.95, tolerance: float = 0.005) -> tu
             continue
         f = np.array([m.frequency for m in matched])
         z = np.array([m.damping_ratio for m in matched])
-        f_bound = float(np.sqrt(np.sum([m.frequency_std**2 for m in matched])) / len(matched))
-        z_bound = float(np.sqrt(np.sum([m.damping_ratio_std**2 for m in matched])) / len(matched))
+        f_bound = _std_of_mean([m.frequency_std for m in matched])
+        z_bound = _std_of_mean([m.damping_ratio_std_crlb for m in matched])
         fm, fs, fh = _interval(f, f_bound, confidence)
-        zm, zs, zh = _interval(z, z_bound, confidence)
+        zm, zs, zh = _interval(z, _std_of_mean([m.damping_ratio_std for m in matched]), confidence)
+        clipped = bool(zm - zh < 0)
         summaries.append(
             ModeSummary(
                 frequency=fm,
                 frequency_std=fs,
                 damping_ratio=zm,
                 damping_ratio_std=zs,
-                damping_ratio_ci=(zm - zh, zm + zh),
+                damping_ratio_ci=(max(zm - zh, 0.0), zm + zh),
                 frequency_ci=(fm - fh, fm + fh),
                 records=len(matched),
                 values=tuple((float(a), float(b)) for a, b in zip(f, z, strict=True)),
                 damping_ratio_crlb=z_bound,
                 confidence=confidence,
+                damping_ratio_ci_clipped=clipped,
             )
         )
     return tuple(sorted(summaries, key=lambda s: s.frequency))
