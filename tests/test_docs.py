@@ -3,11 +3,13 @@
 Every fenced block of README.md and docs/*.md that holds a transcript (lines starting with ``$ ``) is run as a
 reader would run it from a clone (``flexdyn`` and ``.venv/bin/flexdyn`` are this environment's flexdyn,
 ``.venv/bin/python`` this interpreter, the working folder the repository, 120 columns), and each line the doc
-shows under a command must appear in what the command printed, in the same order. The comparison ignores table borders
-and white space (the docs trim borders, and a terminal wraps long lines where its width says); ``...`` in a
-line or on a line of its own elides output. ``$ CMD -> NUMBER`` (a check value) requires a number in the output
-that rounds to NUMBER at the digits quoted. A command whose block shows no output but is followed by a markdown
-table prints that table's rows. A block of only commands quotes nothing and is not run.
+shows under a command must appear in what the command printed, in the same order. The comparison ignores
+table borders and white space (the docs trim borders, and a terminal wraps long lines where its width says) and
+the digits of round-off (a value below 1e-9 matches any value below 1e-9: those digits differ between
+machines); ``...`` in a line or on a line of its own elides output. ``$ CMD -> NUMBER`` (a check value)
+requires a number in the output that rounds to NUMBER at the digits quoted. A command whose block shows no
+output but is followed by a markdown table prints that table's rows. A block of only commands quotes nothing
+and is not run.
 
 Not run, with the reason: benchmarks (``bench/``: timings differ between runs and machines; their accuracy
 columns are checked by their own scripts), the 3D sections of docs/fem.md (minutes of meshing), and
@@ -118,9 +120,16 @@ def _table_after(text: str, offset: int) -> list[str]:
     return [row for row in rows[2:]] if len(rows) > 2 and set(rows[1]) <= set("|-: ") else []
 
 
+#: a number below 1e-9 in magnitude, written with an exponent: round-off, whose digits differ between machines
+_ROUND_OFF = re.compile(r"[-+]?\d+(?:\.\d+)?e-(?:09|1\d|[2-9]\d)\b")
+
+
 def _normal(text: str) -> str:
-    """Text without table borders, white space collapsed."""
-    return " ".join(_BORDERS.sub(" ", text).split())
+    """Text without table borders, white space collapsed, round-off values (below 1e-9) as ``<round-off>``.
+
+    Round-off is compared by size only: a quoted 1.73e-14 matches a printed 1.74e-14, not a printed 0.0017.
+    """
+    return " ".join(_ROUND_OFF.sub("<round-off>", _BORDERS.sub(" ", text)).split())
 
 
 def _fragments(lines: list[str]) -> list[str]:
@@ -203,6 +212,8 @@ def test_the_comparison_catches_a_drifted_number():
     assert missing(["│ lobontiu   │    18.96099 │", "...", "assumptions: ... c"], printed) == []
     assert missing(["│ lobontiu   │    18.96100 │"], printed) == ["lobontiu 18.96100"]
     assert missing(["wu-zhou 18.96099", "lobontiu 18.96099"], printed) == ["lobontiu 18.96099"]  # order
+    assert missing(["10 │ 6.86e-13 │ 0.237"], "10 │ 6.91e-13 │ 0.237") == []  # round-off by size
+    assert missing(["10 │ 6.86e-13 │ 0.237"], "10 │ 6.86e-03 │ 0.237") == ["10 <round-off> 0.237"]
     assert value_found("4.172796 (4172.80 N mm/rad)", '{"quadrature": 4.1727961}')
     assert not value_found("4.172797", '{"quadrature": 4.1727961}')
 
@@ -218,17 +229,73 @@ def test_the_readme_python_block_runs_and_gives_its_quoted_value():
     assert len(namespace["fe_modes"].frequencies) == 4
 
 
-def test_no_link_leaves_the_repository():
-    """Links and paths in the docs point inside the repository: no ``../shared``, no absolute paths."""
+def _links_out(doc: Path) -> list[str]:
+    """Links of ``doc`` to files outside the repository (or to none), ``../shared`` and absolute paths."""
+    text = doc.read_text(encoding="utf-8")
     bad = []
-    for doc in [*DOCS, ROOT / "docs" / "damping.md"]:
-        text = doc.read_text(encoding="utf-8")
-        for target in re.findall(r"\]\(([^)\s]+)\)", text):
-            if re.match(r"(https?|mailto):", target) or target.startswith("#"):
-                continue
-            resolved = (doc.parent / target.split("#")[0]).resolve()
-            if not resolved.is_relative_to(ROOT) or not resolved.exists():
-                bad.append(f"{doc.name}: link {target}")
-        bad += [f"{doc.name}: {m.group(0)}" for m in re.finditer(r"\.\./shared\S*|(?<![\w.~])/(?:work|home|tmp)/\S+",
-                                                                   text)]
-    assert bad == []
+    for target in re.findall(r"\]\(([^)\s]+)\)", text):
+        if re.match(r"(https?|mailto):", target) or target.startswith("#"):
+            continue
+        resolved = (doc.parent / target.split("#")[0]).resolve()
+        if not resolved.is_relative_to(ROOT) or not resolved.exists():
+            bad.append(f"{doc.name}: link {target}")
+    return bad + [f"{doc.name}: {m.group(0)}" for m in
+                  re.finditer(r"\.\./shared\S*|(?<![\w.~])/(?:work|home|tmp|usr|opt)/\S+", text)]
+
+
+@pytest.mark.parametrize("doc", [*DOCS, ROOT / "docs" / "damping.md"], ids=lambda p: p.name)
+def test_no_link_leaves_the_repository(doc):
+    """Links and paths in the docs point inside the repository: no ``../shared``, no absolute paths."""
+    assert _links_out(doc) == []
+
+
+# ------------------------------------------------------------------------------------- the shipped records
+def test_shipped_records_resolve_by_name_and_are_the_documented_data(tmp_path):
+    import numpy as np
+
+    from flexdyn.data import RECORDS, record_path
+    from flexdyn.errors import InputError
+
+    assert RECORDS == tuple(f"measurements_{k}" for k in range(1, 6))
+    for name in RECORDS:
+        path = record_path(name)
+        assert path.is_file() and path.is_relative_to(ROOT / "src" / "flexdyn" / "data")
+        data = np.load(path)
+        # as the data set's README describes it: time, force, acceleration; 1 s at 25.6 kHz
+        assert data.shape == (3, 25600)
+        assert np.allclose(np.diff(data[0]), 1 / 25600, rtol=1e-6)
+        assert 60 < data[1].max() < 100  # the hammer's peak force, N
+    assert record_path("pyfrf-impacts/measurements_2.npy") == record_path("measurements_2.npy")
+    assert (record_path("measurements_1").parent / "LICENSE").read_text().startswith("MIT License")
+    mine = tmp_path / "measurements_1"
+    mine.write_text("a user's own file of that name")
+    assert record_path(str(mine)) == mine  # a path that exists wins over a shipped name
+    with pytest.raises(InputError, match=r"measurement_1: no such file.*did you mean the shipped record "
+                                         r"'measurements_1'.*measurements_5 \(flexdyn examples --data\)"):
+        record_path("measurement_1")
+
+
+def test_the_records_are_package_data():
+    """pyproject.toml's package-data takes every shipped file, so an installed flexdyn has them too."""
+    import fnmatch
+    import tomllib
+
+    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["flexdyn"]
+    package = ROOT / "src" / "flexdyn"
+    shipped = [p.relative_to(package).as_posix() for p in (package / "data" / "pyfrf-impacts").iterdir()]
+    assert {"LICENSE", "README.md"} <= {Path(p).name for p in shipped} and len(shipped) == 7
+    assert [p for p in shipped if not any(fnmatch.fnmatch(p, g) for g in globs)] == []
+
+
+def test_examples_data_lists_the_records_with_their_files(capsys):
+    import json
+
+    from flexdyn.cli import main
+
+    assert main(["examples", "--data", "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)
+    assert [r["name"] for r in listed] == [f"measurements_{k}" for k in range(1, 6)]
+    assert all(Path(r["file"]).is_file() and r["licence"] == "MIT" for r in listed)
+    assert main(["examples", "--data"]) == 0
+    text = capsys.readouterr().out
+    assert "measurements_3" in text and "MIT licence" in text and "LICENSE" in text
