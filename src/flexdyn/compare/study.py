@@ -24,8 +24,10 @@ import scipy.linalg
 from ..errors import InputError
 from ..results import ModalResult
 from .dynamic import DEFAULT_PERIODS, DynamicComparison, compare_free_decay, modal_damping_matrix
+from .energy import energy_study, with_energy
 from .modes import MATCH_RATIO, ModeComparison, combine_measured, compare_modes
 from .responses import Integrator, modal_superposition
+from .statics import statics_study
 
 __all__ = ["MechanismComparison", "compare_mechanism", "free_decay_duration", "measured_modal_result",
            "output_channel"]
@@ -74,7 +76,7 @@ class MechanismComparison:
             "mechanism": self.mechanism.name,
             "source": self.mechanism.source,
             "reference": self.modes.reference,
-            "modes": self.modes.rows(),
+            "modes": with_energy(self.modes.rows(), self.details.get("energy")),
             "unmatched": self.modes.unmatched,
             **self.modes.to_dict(),
             "output": self.output,
@@ -82,6 +84,7 @@ class MechanismComparison:
             "dynamics": [d.to_dict() for d in self.dynamics],
             "identification": [r.to_dict() if hasattr(r, "to_dict") else r for r in self.identification],
             "skipped": dict(self.skipped),
+            "statics": self.details.get("statics", {}),
             "assumptions": list(self.assumptions),
         }
 
@@ -273,9 +276,11 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
                 fem_mode=None if fem_index is None else fem_index + 1, fem_mode_reason=fem_reason))
     assumptions = tuple(dict.fromkeys(
         [*notes, *table.notes, *(f"{name}: {a}" for name, result in modal.items() for a in result.assumptions)]))
+    say("energy shares and statics")
+    extras = {"energy": energy_study(models, modal), "statics": statics_study(models)}
     return MechanismComparison(mechanism, table, tuple(dynamics), models, modal, identification, skipped,
                                channel, assumptions, {"amplitude": amplitude, "zetas": list(zetas),
-                                                      "mode": excited + 1, "mode_reason": reason})
+                                                      "mode": excited + 1, "mode_reason": reason, **extras})
 
 
 def _mass_text(value: float, unit: str) -> str:

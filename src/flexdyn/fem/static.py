@@ -36,8 +36,8 @@ from .geometry import hinge_zone, local_coordinates
 from .mesh import FEMesh, mesh
 from .modal import factorize
 
-__all__ = ["HingeStiffness", "calibrate", "calibrated", "face_moment_loads", "hinge_stiffness",
-           "section_rotation", "solve", "static"]
+__all__ = ["HingeStiffness", "calibrate", "calibrated", "face_moment_loads", "hinge_stiffness", "neck_stresses",
+           "section_rotation", "solve", "static", "von_mises"]
 
 
 def solve(model: FEModel, loads: dict[int, np.ndarray], solver: str = "auto") -> np.ndarray:
@@ -57,21 +57,36 @@ def section_rotation(nodes: np.ndarray, u: np.ndarray) -> float:
     return float(np.sum(r[:, 0] * du[:, 1] - r[:, 1] * du[:, 0]) / np.sum(r * r))
 
 
-def static(model: FEModel, force: float = 1.0, solver: str = "auto") -> StaticResult:
-    """Port stiffness and amplification of the mechanism, hinge rotations under a force at the first port.
+def static(model: FEModel, force: float = 1.0, solver: str = "auto", input_port: str | None = None,
+           safety_factor: float = 2.0) -> StaticResult:
+    """Port stiffness, amplification and stroke of the mechanism; hinge rotations and neck stresses under a force
+    at the input port.
 
     For every port, a force ``force`` (N) along its direction at its node, every other port free:
-    port_stiffness[p] = F / u_p; amplification[(p, q)] = u_q / u_p. Hinge rotations (relative rotation of the two
-    end cuts of each hinge zone) and the ``load`` belong to the first port's load case.
+    port_stiffness[p] = F / u_p; amplification[(p, q)] = u_q / u_p. The hinge rotations (relative rotation of the
+    two end cuts of each hinge zone), ``hinge_stresses`` (the largest von Mises stress in each hinge zone, Pa,
+    :func:`neck_stresses`) and ``load`` belong to the load case of ``input_port`` (default: the port named
+    "input", else the first port, as :func:`flexdyn.prb.static`). ``stroke[p]``: the displacement at port p when
+    the most loaded hinge reaches ``yield strength / safety_factor`` (von Mises) under a force at p.
+    ``details["neck"]`` holds, per hinge, the FE section forces at the thinnest section (``moment`` N m,
+    ``axial`` and ``shear`` N), the closed-form peak stress from them (``closed_form``: K_t 6 |M| / (b t^2) +
+    |N| / (b t), :func:`flexdyn.hinges.max_stress`), K_t, and where the FE peak is (``at``, m).
     """
     mech = model.mesh.mechanism
     if mech is None or not mech.ports:
         raise InputError("static FE analysis: the description has no port to load")
+    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
+        raise InputError(f"safety factor = {safety_factor:g}, must be a finite number >= 1 (allowable stress = "
+                         "yield strength / safety factor)")
     gs = {p.name: model.port_vector(p.name) for p in mech.ports}
+    names = list(gs)
+    if input_port is None:
+        input_port = "input" if "input" in gs else names[0]
+    if input_port not in gs:
+        raise InputError(f"static FE analysis: no port named {input_port!r} (ports: {', '.join(names)})")
     rhs = np.column_stack([force * g for g in gs.values()])
     solve_k = factorize(model.K_free, solver)
     U = np.column_stack([solve_k(rhs[:, j]) for j in range(rhs.shape[1])])
-    names = list(gs)
     stiffness, amplification = {}, {}
     for j, p in enumerate(names):
         u_in = gs[p] @ U[:, j]
@@ -79,20 +94,120 @@ def static(model: FEModel, force: float = 1.0, solver: str = "auto") -> StaticRe
         for q in names:
             if q != p:
                 amplification[(p, q)] = float(gs[q] @ U[:, j] / u_in)
-    u0 = model.expand(U[:, 0])
+    first = names.index(input_port)
+    u0 = model.expand(U[:, first])
     rotations = {}
     for hinge in mech.hinges:
         left, right = model.mesh.hinge_sections[hinge.name]
         nodes = model.mesh.nodes
         rotations[hinge.name] = (section_rotation(nodes[right], u0[right])
                                  - section_rotation(nodes[left], u0[left]))
-    return StaticResult(port_stiffness=stiffness, amplification=amplification, hinge_rotations=rotations,
-                        load={"port": names[0], "force": force}, model="fem",
-                        assumptions=(*model.assumptions, "linear static, small displacements",
-                                     "hinge rotation: relative best-fit rotation of the cuts at the ends of the "
-                                     "hinge zone (neck plus end strips)"),
-                        details={"ndof": model.ndof, "idealization": model.idealization},
-                        deflection=U[:, 0], source_model=model)
+    neck = neck_stresses(model, u0)
+    allowable = mech.material.yield_strength / safety_factor if mech.material.yield_strength else None
+    stroke = _stroke(model, U, gs, force, allowable) if allowable and neck else {}
+    assumptions = (*model.assumptions, "linear static, small displacements",
+                   "hinge rotation: relative best-fit rotation of the cuts at the ends of the hinge zone (neck plus "
+                   "end strips)",
+                   f"hinge stress: the largest von Mises stress in the hinge zone under {force:g} N at "
+                   f"{input_port}, at the elements' nodes (no smoothing); closed form beside it from the FE "
+                   "section forces at the thinnest section")
+    if allowable:
+        assumptions += (f"stroke: a force at the port until the largest hinge von Mises stress reaches "
+                        f"yield / {safety_factor:g} = {allowable / 1e6:.4g} MPa",)
+    return StaticResult(port_stiffness=stiffness, amplification=amplification,
+                        hinge_rotations=rotations,
+                        hinge_stresses={h: v["von_mises"] for h, v in neck.items()}, stroke=stroke,
+                        load={"port": input_port, "force": force, "safety_factor": float(safety_factor),
+                              "allowable_stress": allowable}, model="fem",
+                        assumptions=assumptions,
+                        details={"ndof": model.ndof, "idealization": model.idealization, "neck": neck,
+                                 "displacements": {p: float(gs[p] @ U[:, first]) for p in names}},
+                        deflection=U[:, first], source_model=model)
+
+
+def _stroke(model: FEModel, U: np.ndarray, gs: dict, force: float, allowable: float) -> dict[str, float]:
+    """Displacement at each port when its force brings the most loaded hinge to the allowable stress."""
+    stroke = {}
+    for j, p in enumerate(gs):
+        worst = max((v["von_mises"] for v in neck_stresses(model, model.expand(U[:, j])).values()), default=0.0)
+        if worst > 0:
+            stroke[p] = float(gs[p] @ U[:, j] * allowable / worst)
+    return stroke
+
+
+def von_mises(sigma: np.ndarray) -> np.ndarray:
+    """Von Mises equivalent stress of stress tensors (..., 3, 3)."""
+    s = sigma
+    normal = (s[..., 0, 0] - s[..., 1, 1]) ** 2 + (s[..., 1, 1] - s[..., 2, 2]) ** 2 + \
+        (s[..., 2, 2] - s[..., 0, 0]) ** 2
+    shear = s[..., 0, 1] ** 2 + s[..., 1, 2] ** 2 + s[..., 0, 2] ** 2
+    return np.sqrt(0.5 * normal + 3.0 * shear)
+
+
+def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, Any]]:
+    """Largest von Mises stress in every hinge zone, and the closed form from the FE section forces at its neck.
+
+    Returns ``{hinge: {"von_mises": Pa, "principal": Pa, "at": (x, y) m, "moment": N m, "axial": N, "shear": N,
+    "kt": K_t, "closed_form": Pa}}``: the largest von Mises stress and the largest in-plane principal stress (in
+    absolute value; the quantity the closed form estimates, equal to von Mises on a free surface in plane stress,
+    about 1.13 times it in plane strain) over the notch, |x| <= l/2, farther than the neck thickness from a held
+    node (the end strips, and the notch ends next to a clamped body, meet held nodes along a straight cut, where
+    the FE field has corner peaks that belong to the clamp model, not to the hinge; a leaf's root corners next to
+    the ground are left out for the same reason). They are evaluated at the nodes of every element (the peak of a
+    notch is on its
+    surface, which quadrature points do not reach); the section forces are the averages over a
+    slice one neck thickness long centred on the thinnest section (N and V are constant along an unloaded
+    neck and M linear, so the average is the value at the centre).
+    """
+    from scipy.spatial import cKDTree
+
+    from ..hinges import max_stress, stress_concentration
+    from .energy import element_fields, stress_tensor
+
+    mesh, mech = model.mesh, model.mesh.mechanism
+    out: dict[str, dict[str, Any]] = {}
+    scale = model.thickness if model.dim == 2 else 1.0
+    held = cKDTree(mesh.nodes[mesh.clamped]) if len(mesh.clamped) else None
+    for hinge in mech.hinges if mech is not None else ():
+        region = f"hinge:{hinge.name}"
+        if region not in mesh.region_names:
+            continue
+        elements = np.flatnonzero(mesh.region == mesh.region_names.index(region))
+        zone = hinge_zone(hinge)
+        peak, normal, where = 0.0, 0.0, np.zeros(mesh.dim)
+        for _, _, grad, _, x in element_fields(model, u_nodal, elements, at="nodes"):
+            sigma = stress_tensor(model, grad)
+            flat = x.reshape(-1, x.shape[-1])
+            in_neck = np.abs(local_coordinates(zone, flat)[:, 0]) <= zone.length / 2 * (1 + 1e-9)
+            if held is not None:
+                in_neck &= held.query(flat)[0] > zone.t_min
+            vm = np.where(in_neck.reshape(vm_shape := x.shape[:2]), von_mises(sigma), 0.0)
+            k = np.unravel_index(int(np.argmax(vm)), vm_shape)
+            if vm[k] > peak:
+                peak, where = float(vm[k]), x[k]
+            in_plane = sigma if mesh.dim == 3 else sigma[..., :2, :2]  # plane strain's sigma_zz is no bending
+            principal = np.abs(np.linalg.eigvalsh(in_plane)).max(axis=-1)
+            normal = max(normal, float(np.max(np.where(in_neck.reshape(vm_shape), principal, 0.0))))
+        centre = float(zone.x[int(np.argmin(zone.h))])
+        moment = axial = shear = 0.0
+        for _, _, grad, dx, x in element_fields(model, u_nodal, elements):
+            sigma = stress_tensor(model, grad)
+            c, s = np.cos(zone.axis), np.sin(zone.axis)
+            R = np.array([[c, s], [-s, c]])
+            local_sigma = np.einsum("ij,...jk,lk->...il", R, sigma[..., :2, :2], R)
+            loc = local_coordinates(zone, x.reshape(-1, x.shape[-1]))
+            inside = np.abs(loc[:, 0] - centre) <= zone.t_min / 2
+            w = scale * dx.ravel()[inside] / zone.t_min  # volume average over the slice: a section integral
+            sxx, txy = local_sigma[..., 0, 0].ravel()[inside], local_sigma[..., 0, 1].ravel()[inside]
+            axial += float(np.sum(w * sxx))
+            moment -= float(np.sum(w * sxx * loc[inside, 1]))
+            shear += float(np.sum(w * txy))
+        kt = float(stress_concentration(hinge.profile).kt)
+        closed = abs(float(max_stress(hinge.profile, b=model.thickness, moment=moment))) + \
+            abs(axial) / (model.thickness * zone.t_min)
+        out[hinge.name] = {"von_mises": peak, "principal": normal, "at": [float(c) for c in where],
+                           "moment": moment, "axial": axial, "shear": shear, "kt": kt, "closed_form": closed}
+    return out
 
 
 def face_moment_loads(fmesh: FEMesh, face_nodes: np.ndarray, centre, normal, moment: float,

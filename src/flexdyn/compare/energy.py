@@ -1,0 +1,178 @@
+"""Why a PRB mode and its FE partner disagree: where each model stores the mode's energy.
+
+For every FE mode, :func:`flexdyn.fem.energy.mode_energy` gives the share of the strain energy in each hinge
+zone, each body and each actuator spring, the share of the kinetic energy in each lumped mass, and the split of
+each hinge's strain energy into bending, axial, shear and other. The PRB mode on the same row (the pairing of
+:func:`flexdyn.compare.modes.compare_modes`) gets the same shares from its springs and masses
+(:func:`prb_mode_energy`: a revolute PRB hinge stores bending only, its bodies nothing). Two rules turn the
+numbers into words (:func:`energy_warnings`):
+
+- the bodies hold more than :data:`BODY_SHARE` (5 %) of the FE strain energy: the links are not rigid, the PRB
+  premise fails, and the warning names the bodies;
+- a hinge that holds more than :data:`HINGE_SHARE` (5 %) of the strain energy stores less than
+  :data:`~flexdyn.fem.energy.BENDING_SHARE` (50 %) of it in bending: it works axially or in shear, which the
+  revolute PRB hinge (rigid along and across the neck) does not have.
+
+Examples
+--------
+>>> from flexdyn.fem.energy import ModeEnergy
+>>> e = ModeEnergy({"pivot": 0.60, "drive": 0.13}, {"lever": 0.10, "block": 0.03}, {"stack": 0.14}, {},
+...                hinge_kinds={"pivot": {"bending": 0.7, "axial": 0.0, "shear": 0.28, "other": 0.02},
+...                             "drive": {"bending": 0.3, "axial": 0.5, "shear": 0.1, "other": 0.1}})
+>>> lines = energy_warnings(e, "FE mode 2")
+>>> print(lines[0][:76])
+FE mode 2: the bodies hold 13 % of the strain energy (lever 10 %, block 3 %)
+>>> print(lines[1][:72])
+FE mode 2: hinge 'drive' holds 13 % of the strain energy, 30 % of it in
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..fem.energy import BENDING_SHARE, ModeEnergy, modal_energies
+
+__all__ = ["BODY_SHARE", "HINGE_SHARE", "energy_study", "energy_warnings", "pair_warnings", "prb_mode_energy",
+           "row_energy", "with_energy"]
+
+#: Bodies holding more than this share of a mode's FE strain energy are not rigid: the PRB premise fails.
+BODY_SHARE = 0.05
+#: A hinge is judged on its kind of deformation only when it holds more than this share of the strain energy.
+HINGE_SHARE = 0.05
+
+
+def _percent(x: float) -> str:
+    return f"{100 * x:.2g} %"
+
+
+def energy_warnings(energy: ModeEnergy, label: str) -> list[str]:
+    """The sentences the two rules of the module give for one mode's energy shares."""
+    lines = []
+    bodies = sum(energy.bodies.values())
+    if bodies > BODY_SHARE:
+        named = sorted(((b, v) for b, v in energy.bodies.items() if v >= 0.01 or v == max(energy.bodies.values())),
+                       key=lambda item: -item[1])
+        lines.append(f"{label}: the bodies hold {_percent(bodies)} of the strain energy ("
+                     + ", ".join(f"{b} {_percent(v)}" for b, v in named)
+                     + "): the links are not rigid, the PRB premise fails there")
+    for hinge, share in energy.hinges.items():
+        kinds = energy.hinge_kinds.get(hinge)
+        if kinds is None or share <= HINGE_SHARE or kinds["bending"] >= BENDING_SHARE:
+            continue
+        lines.append(f"{label}: hinge '{hinge}' holds {_percent(share)} of the strain energy, "
+                     f"{_percent(kinds['bending'])} of it in bending (axial {_percent(kinds['axial'])}, shear "
+                     f"{_percent(kinds['shear'])}): the PRB pin model, rigid along and across the neck, leaves that "
+                     "compliance out (the compliance hinge model has it)")
+    return lines
+
+
+def prb_mode_energy(model, shape: np.ndarray) -> ModeEnergy:
+    """Energy shares of a PRB mode ``shape`` (in the model's coordinates), named as the FE shares.
+
+    Strain energy: each hinge's spring or compliance element and each actuator spring; kinetic energy: each body,
+    sensor, point mass and actuator moving mass (``actuator:<name>``, as the FE names it). A revolute hinge's
+    energy is all bending.
+    """
+    z = np.asarray(shape, dtype=float)
+    q = model.basis @ z
+    hinges, springs = {}, {}
+    for part in model.spring_parts:
+        kind, name = part.label.split(" ", 1)
+        energy = 0.5 * part.stiffness * float(part.row @ q) ** 2
+        (hinges if kind == "hinge" else springs)[name] = energy
+    for name, (D, K_e, _) in model.hinge_elements.items():
+        d = D @ z
+        hinges[name] = 0.5 * float(d @ K_e @ d)
+    masses, bodies = {}, {}
+    for part in model.mass_parts:
+        v = q[part.index]
+        energy = 0.5 * float(v @ part.matrix @ v)
+        kind, _, name = part.label.partition(" ")
+        if kind == "body":
+            bodies[name] = energy
+        elif kind == "point":
+            masses[name.removeprefix("mass ")] = energy
+        elif kind == "actuator":
+            masses[f"actuator:{name}"] = energy
+        else:
+            masses[name or part.label] = energy
+    total_u = sum(hinges.values()) + sum(springs.values())
+    total_t = sum(masses.values()) + sum(bodies.values())
+
+    def shares(values, total):
+        return {k: (v / total if total > 0 else 0.0) for k, v in values.items()}
+
+    kinds = {h: {"bending": 1.0, "axial": 0.0, "shear": 0.0, "other": 0.0} for h in hinges} \
+        if model.hinge_model != "compliance" else {}
+    return ModeEnergy(shares(hinges, total_u), {}, shares(springs, total_u), shares(masses, total_t),
+                      shares(bodies, total_t), {}, kinds, float(total_u), float(total_t))
+
+
+def _fem_source(modal: dict) -> str | None:
+    return next((name for name in ("fem", "fem_plane_strain", "fem_3d") if name in modal), None)
+
+
+def energy_study(models: dict, modal: dict, count: int | None = None) -> dict:
+    """Energy shares of every FE mode (the first FE source present) and of every PRB mode.
+
+    Returns ``{"source": FE source, "fem": [ModeEnergy], "prb": [ModeEnergy], "prb_compliance": [...],
+    "warnings": [[str] per FE mode]}``; empty when no FE model ran.
+    """
+    source = _fem_source(modal)
+    if source is None or source not in models or modal[source].shapes is None:
+        return {}
+    fe = modal_energies(models[source], modal[source], count)
+    out = {"source": source, "fem": fe,
+           "warnings": [energy_warnings(e, f"FE mode {k + 1} ({modal[source].frequencies[k]:.5g} Hz)")
+                        for k, e in enumerate(fe)]}
+    for name in ("prb", "prb_compliance"):
+        if name in models and name in modal and modal[name].shapes is not None \
+                and models[name].hinge_model != "lumped":
+            shapes = np.asarray(modal[name].shapes)
+            out[name] = [prb_mode_energy(models[name], shapes[:, k]) for k in range(shapes.shape[1])]
+    return out
+
+
+def row_energy(study: dict, row: dict) -> dict | None:
+    """The ``energy`` entry of one row of the mode table: the FE mode's shares (``hinges``, ``bodies``,
+    ``springs``, ``masses``, ...), its ``warnings``, and the PRB mode's shares on the same row (``prb``)."""
+    source = study.get("source")
+    item = row.get(source) if source else None
+    if not isinstance(item, dict):
+        return None
+    k = int(item.get("mode", row["mode"])) - 1
+    if not 0 <= k < len(study["fem"]):
+        return None
+    out = {"source": source, "fem_mode": k + 1, **study["fem"][k].to_dict(), "warnings": study["warnings"][k],
+           "body_threshold": BODY_SHARE, "bending_threshold": BENDING_SHARE}
+    for name in ("prb", "prb_compliance"):
+        other = row.get(name)
+        if isinstance(other, dict) and name in study:
+            j = int(other.get("mode", row["mode"])) - 1
+            if 0 <= j < len(study[name]):
+                out[name] = {"mode": j + 1, **study[name][j].to_dict()}
+    if "prb" in out:
+        out["warnings"] = [*out["warnings"], *pair_warnings(study["fem"][k], study["prb"][out["prb"]["mode"] - 1],
+                                                            f"FE mode {k + 1}", f"PRB mode {out['prb']['mode']}")]
+    return out
+
+
+def pair_warnings(fe: ModeEnergy, prb: ModeEnergy, fe_label: str, prb_label: str) -> list[str]:
+    """A hinge that holds more than :data:`HINGE_SHARE` more of the strain energy in the FE mode than in its PRB
+    partner deforms in a way the PRB spring does not have (the neck translating under a transverse or axial
+    force, not only turning)."""
+    lines = []
+    for hinge, share in fe.hinges.items():
+        other = prb.hinges.get(hinge, 0.0)
+        if share - other > HINGE_SHARE and share > 2 * other:
+            lines.append(f"{fe_label}: hinge '{hinge}' holds {_percent(share)} of the strain energy against "
+                         f"{_percent(other)} in {prb_label}: it does not only turn, as the PRB hinge does (its "
+                         "neck is loaded across or along its length)")
+    return lines
+
+
+def with_energy(rows: list[dict], study: dict | None) -> list[dict]:
+    """The rows of the mode table, each with its ``energy`` (:func:`row_energy`, None without an FE mode)."""
+    if not study:
+        return rows
+    return [{**row, "energy": row_energy(study, row)} for row in rows]

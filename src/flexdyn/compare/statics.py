@@ -1,0 +1,119 @@
+"""Statics of every model side by side, and the frequency response at the output.
+
+:func:`statics_study` runs :func:`flexdyn.prb.static` on the PRB model with both hinge models and
+:func:`flexdyn.fem.static` on the plane-stress FE model for the same load case (a force at the input port,
+every other port free, the actuators' springs in place): amplification, stiffness at every port, the stroke at
+the safety factor, and each hinge's peak stress, the FE von Mises maximum in the notch beside the closed-form
+stress-concentration estimate from the FE's own section forces at the neck (:func:`flexdyn.fem.static.
+neck_stresses`). :func:`output_frf` gives the receptance from the input port to the output of every model.
+
+Examples
+--------
+>>> from flexdyn import prb
+>>> from flexdyn.prb.generators import lever
+>>> study = statics_study({"prb": prb.build(lever(stiffness=10.0))})
+>>> study["load"]["port"], round(study["sources"]["prb"]["amplification"]["input -> output"], 9)
+('input', 3.0)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["DEFAULT_SAFETY_FACTOR", "input_port", "output_frf", "statics_study"]
+
+#: Allowable stress = yield strength / this, for the stroke (as ``flexdyn analyze``).
+DEFAULT_SAFETY_FACTOR = 2.0
+
+
+def input_port(mechanism, ports) -> str:
+    """The port of the load case: an actuator's port, else the port named "input", else the first port."""
+    for actuator in mechanism.actuators:
+        if actuator.port in ports:
+            return actuator.port
+    return "input" if "input" in ports else next(iter(ports))
+
+
+def _source(result) -> dict:
+    return {"port_stiffness": dict(result.port_stiffness),
+            "amplification": {f"{i} -> {o}": float(a) for (i, o), a in result.amplification.items()},
+            "stroke": dict(result.stroke), "hinge_stresses": dict(result.hinge_stresses),
+            "hinge_rotations": dict(result.hinge_rotations),
+            "displacements": dict(result.details.get("displacements", {}))}
+
+
+def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, force: float = 1.0) -> dict:
+    """Statics of the PRB models and the plane-stress FE model in ``models`` for one load case.
+
+    Returns ``{"load": {"port", "force", "safety_factor", "allowable_stress"}, "sources": {name: {
+    "port_stiffness", "amplification" ("in -> out": ratio), "stroke", "hinge_stresses", "hinge_rotations",
+    "displacements"}}, "neck": {hinge: FE von_mises, principal, closed_form, kt, moment, axial, shear, at},
+    "skipped": {name: reason}, "assumptions": [...]}`` in SI units; ``{}`` when no model has a port.
+    """
+    from .. import fem, prb
+
+    base = models.get("prb")
+    if base is None or not base.ports:
+        return {}
+    port = input_port(base.mechanism, base.ports)
+    out = {"sources": {}, "skipped": {}, "neck": {}, "assumptions": []}
+    results = {}
+    for name in ("prb", "prb_compliance"):
+        if name in models:
+            try:
+                results[name] = prb.static(models[name], input_port=port, force=force, safety_factor=safety_factor)
+            except InputError as error:
+                out["skipped"][name] = str(error)
+    if "fem" in models:
+        try:
+            results["fem"] = fem.static(models["fem"], force=force, input_port=port, safety_factor=safety_factor)
+            out["neck"] = results["fem"].details["neck"]
+        except InputError as error:
+            out["skipped"]["fem"] = str(error)
+    for name, result in results.items():
+        out["sources"][name] = _source(result)
+    first = next(iter(results.values()), None)
+    out["load"] = dict(first.load) if first is not None else {"port": port, "force": force}
+    out["assumptions"] = [f"load case: {force:g} N at {port} along its direction, every other port free, the "
+                          "actuators' springs in place (the stack's blocked force)",
+                          f"stroke at safety factor {safety_factor:g}: the displacement at the port when its "
+                          "force brings the most loaded hinge to yield / safety factor (PRB: bending stress at "
+                          "the neck with K_t; FE: von Mises in the notch)",
+                          "FE neck stresses beside the closed form K_t 6 |M| / (b t^2) + |N| / (b t) from the FE "
+                          "section forces at the thinnest section (K_t: Roark, flexdyn.hinges.strength)"]
+    return out
+
+
+def _frequency_grid(modal: dict, count: int = 600) -> np.ndarray:
+    found = np.concatenate([np.asarray(r.frequencies, dtype=float) for n, r in modal.items()
+                            if not n.startswith("measured")])
+    found = found[np.isfinite(found) & (found > 0)]
+    if found.size == 0:
+        raise InputError("frequency response: no natural frequency to place the frequency range around")
+    f = np.geomspace(0.2 * found.min(), 1.5 * found.max(), count)
+    return np.unique(np.concatenate([f, found[(found >= f[0]) & (found <= f[-1])]]))
+
+
+def output_frf(models: dict, modal: dict, output: str, f: np.ndarray | None = None) -> dict:
+    """Receptance from the input port (:func:`input_port`) to ``output`` of every model, m/N.
+
+    PRB models by direct solution with their damping matrix, FE (plane stress) by modal superposition of its
+    computed modes with their damping ratios (no residual of the higher modes). Returns ``{"input", "output",
+    "f", "responses": {name: FrequencyResponse}}``; ``{}`` when the PRB model has no such port.
+    """
+    from .. import fem, prb
+
+    base = models.get("prb")
+    if base is None or output not in base.ports or base.hinge_model == "lumped":
+        return {}
+    source = input_port(base.mechanism, base.ports)
+    f = _frequency_grid(modal) if f is None else np.asarray(f, dtype=float)
+    responses = {}
+    for name in ("prb", "prb_compliance"):
+        if name in models:
+            responses[name] = prb.frf(models[name], [source], [output], f)
+    if "fem" in models and "fem" in modal:
+        responses["fem"] = fem.frf(models["fem"], modal["fem"], f, inputs=[source], outputs=[output])
+    return {"input": source, "output": output, "f": f, "responses": responses}
