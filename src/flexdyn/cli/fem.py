@@ -2,18 +2,23 @@
 
 from __future__ import annotations
 
+import resource
 import tempfile
+import time
 from enum import StrEnum
 from pathlib import Path
 
 import typer
 
 from ..errors import InputError
+from ..fem.estimate import DOF_FACTOR, MEMORY_FACTOR, SizeEstimate, default_max_dofs, physical_memory
+from ..fem.estimate import estimate as estimate_size
 from ..outputs import check_target
+from ..units import to_si
 from ._common import console, load_mechanism, print_json
 
-__all__ = ["EFFECTIVE_MASS_DEFINITION", "MAX_ELEMENTS_ACROSS_NECK", "check_elements_across_neck", "check_out_folder",
-           "progress_console", "register", "resolve_mechanism"]
+__all__ = ["EFFECTIVE_MASS_DEFINITION", "MAX_ELEMENTS_ACROSS_NECK", "NOT_MOVED", "check_elements_across_neck",
+           "check_out_folder", "check_size", "progress_console", "register", "resolve_mechanism"]
 
 # Beyond this the 2D mesh of the larger examples passes 10^6 DOFs (and gmsh's memory grows without bound as the
 # element size goes to zero); a converged hinge stiffness needs about 8.
@@ -23,7 +28,11 @@ MAX_ELEMENTS_ACROSS_NECK = 50.0
 # the numbers alone mislead: a mode that hardly moves a port shows a huge mass there (tonnes for a 20 g part)
 EFFECTIVE_MASS_DEFINITION = ("effective mass at a port: 1 / phi^2, phi the port's motion along its direction in "
                              "the mass-normalised mode (the mass of a one-DOF oscillator at the port with that "
-                             "mode's frequency); large when the mode hardly moves the port")
+                             "mode's frequency); large when the mode hardly moves the port, and shown as - in the "
+                             "table above 1e6 times the mass of the part (the mode does not move that port)")
+
+#: an effective mass above this multiple of the part's mass means the mode does not move the port
+NOT_MOVED = 1e6
 
 
 def progress_console(json_output: bool):
@@ -47,6 +56,49 @@ def check_elements_across_neck(value: float | None) -> None:
 def check_out_folder(out: Path | None) -> None:
     """Refuse a bad ``--out`` before any computation and claim it (:func:`flexdyn.outputs.check_target`)."""
     check_target(out, "--out")
+
+
+def _body_size(value: str | None) -> float | None:
+    """The SI value of ``--body-size``: a positive length; a bare number is metres, so one above 1 m is refused."""
+    if value is None:
+        return None
+    size = float(to_si(value, "m", name="--body-size"))
+    if not 0 < size <= 1.0:
+        raise InputError(f"--body-size {value}: must be a length above 0 and at most 1 m (bare numbers are "
+                         "metres: write '2 mm')")
+    return size
+
+
+def check_size(mech, idealization: str, elements_across_neck: float, body_size: float | None,
+               max_dofs: int | None, say) -> SizeEstimate:
+    """Estimate the model before meshing, print the estimate, and refuse one beyond ``max_dofs``.
+
+    The default limit is the largest model whose estimated peak memory fits in half of the machine's physical
+    memory. The refusal gives the estimate and, for each way to shrink the model, its estimate too.
+    """
+    dim = 3 if idealization == "3d" else 2
+    est = estimate_size(mech, elements_across_neck=elements_across_neck, body_size=body_size, dim=dim)
+    memory = physical_memory()
+    limit = max_dofs if max_dofs is not None else default_max_dofs(dim, memory)
+    origin = "--max-dofs" if max_dofs is not None else \
+        f"the default --max-dofs, half of this machine's {memory / 2**30:.3g} GB" if memory else "the default"
+    say.print(f"{mech.name}: {idealization} model of {est.describe()}; limit {limit} DOFs ({origin})")
+    if est.dofs <= limit:
+        return est
+    options = []
+    if elements_across_neck >= 2:
+        fewer = max(1.0, elements_across_neck / 2)
+        e = estimate_size(mech, elements_across_neck=fewer, body_size=body_size, dim=dim)
+        options.append(f"--elements-across-neck {fewer:g} (about {e.dofs} DOFs)")
+    coarser = 2 * est.body_size
+    e = estimate_size(mech, elements_across_neck=elements_across_neck, body_size=coarser, dim=dim)
+    options.append(f"--body-size '{coarser * 1e3:.3g} mm' (about {e.dofs} DOFs)")
+    if dim == 3:
+        e = estimate_size(mech, elements_across_neck=elements_across_neck, body_size=body_size, dim=2)
+        options.append(f"--idealization plane-strain (2D, about {e.dofs} DOFs)")
+    raise InputError(f"the {idealization} model with {elements_across_neck:g} "
+                     f"elements across the neck would have {est.describe()}, above the limit of {limit} DOFs "
+                     f"({origin}). Make it smaller: {'; '.join(options)}; or raise --max-dofs")
 
 
 class Idealization(StrEnum):
@@ -85,12 +137,18 @@ def register(app: typer.Typer) -> None:
         elements_across_neck: float = typer.Option(4.0, "--elements-across-neck",
                                                    help="Elements across the thinnest section of each neck "
                                                         f"(1 to {MAX_ELEMENTS_ACROSS_NECK:g})."),
+        body_size: str | None = typer.Option(None, "--body-size",
+                                             help="Largest element size in the bodies, with its unit ('2 mm'; "
+                                                  "default: a third of the smallest side of the moving links)."),
+        max_dofs: int | None = typer.Option(None, "--max-dofs", min=1,
+                                            help="Refuse a model estimated larger (default: what fits in half "
+                                                 "of this machine's memory)."),
         calculix: bool = typer.Option(False, "--calculix", help="Cross-check the frequencies with CalculiX."),
         json_output: bool = typer.Option(False, "--json", help="Print machine-readable results (SI units)."),
         out: Path | None = typer.Option(None, "--out", help="Folder for figures, VTU and the CalculiX deck."),
     ) -> None:
         """Finite-element modes of a mechanism (gmsh + scikit-fem), optionally cross-checked by CalculiX."""
-        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+        from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
         from .. import fem as fe
         from ..fem import calculix as cx
@@ -101,12 +159,18 @@ def register(app: typer.Typer) -> None:
         ideal = idealization.value
         if calculix and cx.ccx_path() is None:
             raise InputError("--calculix: CalculiX (ccx) is not installed (Debian: apt-get install calculix-ccx)")
+        size = _body_size(body_size)
+        started = time.perf_counter()
+        say = progress_console(json_output)
+        estimate = check_size(mech, ideal, elements_across_neck, size, max_dofs, say)
         tasks: dict = {}
-        with Progress(SpinnerColumn(), TextColumn("{task.description}", markup=False), TimeElapsedColumn(),
-                      console=progress_console(json_output), transient=True) as progress:
+        with Progress(SpinnerColumn(), TextColumn("{task.description}", markup=False), BarColumn(),
+                      TimeElapsedColumn(), console=say, transient=True) as progress:
             report = _progress_reporter(progress, tasks)
-            m = fe.mesh(mech, elements_across_neck=elements_across_neck, progress=report,
+            m = fe.mesh(mech, elements_across_neck=elements_across_neck, body_size=size, progress=report,
                         dim=3 if ideal == "3d" else 2)
+            progress.console.print(f"mesh: {m.nodes.shape[0]} nodes, {len(m.cells)} {m.cell_type} elements, "
+                                   f"{m.free_ndof} free DOFs (estimated {estimate.dofs})")
             model = fe.build(mech, m, idealization=ideal, progress=report)
             if modes >= model.ndof - 1:
                 raise InputError(f"--modes {modes}: the model has only {model.ndof} DOFs")
@@ -123,10 +187,16 @@ def register(app: typer.Typer) -> None:
             "ndof": model.ndof,
             "mesh": {"nodes": int(model.mesh.nodes.shape[0]), "elements": len(model.mesh.cells),
                      "cell_type": model.mesh.cell_type, "elements_across_neck": elements_across_neck},
-            "modes": [{"mode": i + 1, "frequency": float(f), "damping_ratio": float(z),
+            "modes": [{"mode": i + 1, "frequency": float(f), "damping_ratio": float(z), "kind": result.kinds[i],
                        "effective_mass": {p: float(v[i]) for p, v in result.effective_mass.items()}}
                       for i, (f, z) in enumerate(zip(result.frequencies, result.damping_ratios, strict=True))],
-            "units": {"frequency": "Hz", "damping_ratio": "1", "effective_mass": "kg"},
+            "mass": model.mesh_mass(),
+            "estimate": {"dofs": estimate.dofs, "memory": estimate.memory, "dof_factor": DOF_FACTOR,
+                         "memory_factor": MEMORY_FACTOR},
+            "run": {"wall_time": time.perf_counter() - started,
+                    "peak_memory": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024.0},
+            "units": {"frequency": "Hz", "damping_ratio": "1", "effective_mass": "kg", "mass": "kg",
+                      "memory": "B", "peak_memory": "B", "wall_time": "s"},
             "assumptions": [*result.assumptions, EFFECTIVE_MASS_DEFINITION],
         }
         if check is not None:
@@ -166,12 +236,22 @@ def _write_outputs(out: Path, mech, model, result, data, deck_text) -> None:
         write_json(staging / "fem.json", data)
 
 
+def _effective_mass_text(value: float, part_mass: float) -> str:
+    """The effective mass in g, or "-" where the mode does not move the port (above NOT_MOVED x the part)."""
+    if not value < NOT_MOVED * part_mass:  # inf and NaN too
+        return "-"
+    return f"{value * 1e3:.4g}"
+
+
 def _print_table(data) -> None:
     from rich.table import Table
 
     table = Table(title=f"{data['mechanism']}: FE modes ({data['idealization']}, {data['ndof']} DOFs)")
     table.add_column("mode", justify="right")
     table.add_column("frequency (Hz)", justify="right")
+    three_d = data["idealization"] == "3d"
+    if three_d:
+        table.add_column("kind")
     ports = list(data["modes"][0]["effective_mass"]) if data["modes"] else []
     for p in ports:
         table.add_column(f"eff. mass at {p} (g)", justify="right")
@@ -180,8 +260,8 @@ def _print_table(data) -> None:
         table.add_column("CalculiX (Hz)", justify="right")
         table.add_column("rel. diff.", justify="right")
     for i, mode in enumerate(data["modes"]):
-        row = [str(mode["mode"]), f"{mode['frequency']:.6g}"]
-        row += [f"{mode['effective_mass'][p] * 1e3:.4g}" for p in ports]
+        row = [str(mode["mode"]), f"{mode['frequency']:.6g}"] + ([mode["kind"]] if three_d else [])
+        row += [_effective_mass_text(mode["effective_mass"][p], data["mass"]) for p in ports]
         if cx:
             if i < len(cx["frequencies"]):
                 row += [f"{cx['frequencies'][i]:.6g}", f"{cx['relative_differences'][i]:+.2e}"]
