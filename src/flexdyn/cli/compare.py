@@ -14,7 +14,8 @@ from ..errors import InputError
 from ._common import console, load_mechanism, print_json
 from .fem import check_elements_across_neck, check_out_folder, progress_console
 
-__all__ = ["integrators_from_options", "register", "run_comparison", "stage_printer"]
+__all__ = ["integrators_from_options", "print_energy", "print_statics", "register", "run_comparison",
+           "stage_printer"]
 
 _NAMES = {"prb": "PRB", "prb_compliance": "PRB compliance", "fem": "FE plane stress",
           "fem_plane_strain": "FE plane strain", "fem_3d": "FE 3D", "measured": "measured"}
@@ -133,6 +134,78 @@ def _print_modes(table) -> None:
         console.print("damping ratio of row 1: " + ", ".join(damping))
 
 
+def _shares(shares: dict, minimum: float = 0.005) -> str:
+    shown = sorted(((k, v) for k, v in shares.items() if v >= minimum), key=lambda item: -item[1])
+    return ", ".join(f"{k} {100 * v:.3g} %" for k, v in shown) or "-"
+
+
+def print_energy(result) -> None:
+    """Where every FE mode (and its PRB partner) stores its energy, and what that says about the PRB premises."""
+    from ..compare.energy import with_energy
+
+    rows = [r for r in with_energy(result.modes.rows(), result.details.get("energy")) if r.get("energy")]
+    if not rows:
+        return
+    table = Table(title="Energy shares per mode: FE strain energy (hinges, bodies, actuator springs), kinetic energy "
+                        "in lumped masses, and the PRB mode on the same row", show_edge=False)
+    for column in ("row", "FE mode", "hinges", "hinge bending", "bodies", "springs", "lumped masses", "PRB strain"):
+        table.add_column(column, justify="right" if column in ("row", "FE mode") else "left")
+    for entry in rows:
+        e = entry["energy"]
+        bending = {h: k["bending"] for h, k in e["hinge_kinds"].items() if e["hinges"].get(h, 0) >= 0.01}
+        prb = e.get("prb")
+        table.add_row(str(entry["mode"]), f"{e['fem_mode']} ({entry[e['source']]['frequency']:.5g} Hz)",
+                      _shares(e["hinges"]), _shares(bending, 0.0), _shares(e["bodies"]), _shares(e["springs"]),
+                      _shares(e["masses"]),
+                      "-" if prb is None else f"mode {prb['mode']}: " + _shares({**prb["hinges"], **prb["springs"]}))
+    console.print(table)
+    for entry in rows:
+        for line in entry["energy"]["warnings"]:
+            console.print(Text(f"  {line}", style="yellow"))
+
+
+def print_statics(result) -> None:
+    """Amplification, port stiffness and stroke of every model, and the FE neck stresses beside the closed form."""
+    study = result.details.get("statics") or {}
+    if not study.get("sources"):
+        return
+    names = list(study["sources"])
+    load = study["load"]
+    table = Table(title=f"Statics: force at {load['port']}, every other port free; stroke at safety factor "
+                        f"{load.get('safety_factor', '-')}", show_edge=False)
+    table.add_column("quantity")
+    for name in names:
+        table.add_column(_NAMES.get(name, name), justify="right")
+    ports = list(dict.fromkeys(p for src in study["sources"].values() for p in src["port_stiffness"]))
+    for p in ports:
+        table.add_row(f"stiffness at {p} (N/m)", *[f"{study['sources'][n]['port_stiffness'].get(p, math.nan):.5g}"
+                                                   for n in names])
+    for key in dict.fromkeys(k for src in study["sources"].values() for k in src["amplification"]):
+        if key.startswith(f"{load['port']} ->"):
+            table.add_row(f"amplification {key}", *[f"{study['sources'][n]['amplification'].get(key, math.nan):.5g}"
+                                                    for n in names])
+    for p in ports:
+        table.add_row(f"stroke at {p} (um)", *[f"{study['sources'][n]['stroke'].get(p, math.nan) * 1e6:.5g}"
+                                               for n in names])
+    console.print(table)
+    neck = study.get("neck") or {}
+    if neck:
+        stresses = Table(title=f"Peak stress per neck for {load.get('force', 1):g} N at {load['port']} (kPa)",
+                         show_edge=False)
+        for column in ("hinge", *[_NAMES.get(n, n) for n in names if n != "fem"], "FE von Mises", "FE principal",
+                       "closed form (FE forces)", "K_t"):
+            stresses.add_column(column, justify="right")
+        largest = max([v for src in study["sources"].values() for v in src["hinge_stresses"].values()] or [0.0])
+        for h, fe in neck.items():
+            prb = [study["sources"][n]["hinge_stresses"].get(h, math.nan) / 1e3 for n in names if n != "fem"]
+            prb = [0.0 if abs(v) < 1e-9 * largest / 1e3 else v for v in prb]  # round-off of a zero moment
+            stresses.add_row(h, *[f"{v:.4g}" for v in prb], f"{fe['von_mises'] / 1e3:.4g}",
+                             f"{fe['principal'] / 1e3:.4g}", f"{fe['closed_form'] / 1e3:.4g}", f"{fe['kt']:.4g}")
+        console.print(stresses)
+        console.print(Text("  FE: largest stress over the notch at the elements' nodes; closed form: K_t 6 |M| / "
+                           "(b t^2) + |N| / (b t) from the FE section forces at the thinnest section", style="dim"))
+
+
 def _write(result, folder: Path) -> list[str]:
     import csv
 
@@ -203,5 +276,7 @@ def register(app: typer.Typer) -> None:
             print_json(data)
         else:
             _print(result)
+            print_energy(result)
+            print_statics(result)
             if files:
                 console.print(f"wrote {len(files)} files to {out}")

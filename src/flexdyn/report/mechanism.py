@@ -15,7 +15,8 @@ from . import figures
 from .html import HtmlDocument, Section
 from .versions import versions
 
-__all__ = ["hinge_stiffness_table", "mechanism_document", "write_mechanism_report"]
+__all__ = ["energy_section", "energy_summary", "hinge_stiffness_table", "mechanism_document", "statics_section",
+           "write_mechanism_report"]
 
 _PRETTY = figures.SOURCE_NAMES
 
@@ -273,6 +274,152 @@ def _assumptions_section(doc: HtmlDocument, comparison) -> None:
         section.items(extra, "Study")
 
 
+def _percent(x) -> str:
+    return "-" if x is None else f"{100 * x:.3g} %"
+
+
+def _shares_text(shares: dict, minimum: float = 0.005) -> str:
+    """``name 61 %, name 13 %`` for the shares above ``minimum``, largest first."""
+    shown = sorted(((k, v) for k, v in shares.items() if v >= minimum), key=lambda item: -item[1])
+    return ", ".join(f"{k} {_percent(v)}" for k, v in shown) or "-"
+
+
+def _energy_rows(comparison) -> list[dict]:
+    from ..compare.energy import with_energy
+
+    return with_energy(comparison.modes.rows(), comparison.details.get("energy"))
+
+
+def energy_summary(comparison, rows: int = 3) -> list[str]:
+    """Summary lines: for the first rows with an FE mode, where its strain energy is, and the warnings."""
+    lines = []
+    for entry in _energy_rows(comparison)[:rows]:
+        energy = entry.get("energy")
+        if not energy:
+            continue
+        hinges, bodies = sum(energy["hinges"].values()), sum(energy["bodies"].values())
+        lines.append(f"row {entry['mode']}, FE mode {energy['fem_mode']}: strain energy in the hinges "
+                     f"{_percent(hinges)}, the bodies {_percent(bodies)}, the actuator springs "
+                     f"{_percent(sum(energy['springs'].values()))}")
+        lines += energy["warnings"]
+    return lines
+
+
+def energy_section(doc: HtmlDocument, comparison) -> None:
+    """Where each mode stores its energy in the FE model and in the PRB model on the same row, and what that
+    says about the PRB premises (rigid links, hinges that only turn)."""
+    from ..compare.energy import BODY_SHARE, HINGE_SHARE
+    from ..fem.energy import BENDING_SHARE
+
+    rows = [entry for entry in _energy_rows(comparison) if entry.get("energy")]
+    if not rows:
+        return
+    section = doc.section("Where the energy is: why PRB and FE differ")
+    section.paragraph(
+        "For every FE mode, the share of its strain energy in each hinge zone (the neck and its two short end "
+        "strips), each body and each actuator spring, and the share of its kinetic energy in the lumped masses; "
+        "beside it, the same shares of the PRB mode on the same row (paired by shape). The PRB model assumes "
+        f"rigid links: when the bodies hold more than {100 * BODY_SHARE:g} % of the FE strain energy, that "
+        "premise fails. A revolute PRB hinge only turns: a hinge holding more than "
+        f"{100 * HINGE_SHARE:g} % of the strain energy with less than {100 * BENDING_SHARE:g} % of its own in "
+        "bending works axially or in shear, which the pin model does not have.")
+    table = []
+    for entry in rows:
+        e = entry["energy"]
+        prb = e.get("prb")
+        fe_f = entry[e["source"]]["frequency"]
+        prb_f = entry["prb"]["frequency"] if isinstance(entry.get("prb"), dict) else None
+        kinds = "; ".join(f"{h}: bending {_percent(k['bending'])}, axial {_percent(k['axial'])}, shear "
+                          f"{_percent(k['shear'])}" for h, k in e["hinge_kinds"].items()
+                          if e["hinges"].get(h, 0) >= 0.01)
+        table.append([entry["mode"], f"{fe_f:.5g}" + (f" / {prb_f:.5g}" if prb_f is not None else " / -"),
+                      _shares_text(e["hinges"]), _shares_text(e["bodies"]) if e["bodies"] else "-",
+                      _shares_text(e["springs"]) or "-", kinds or "-", _shares_text(e["masses"]),
+                      "-" if prb is None else _shares_text({**prb["hinges"], **prb["springs"]})])
+    section.table(["row", "FE / PRB (Hz)", "FE strain: hinges", "FE strain: bodies", "FE strain: springs",
+                   "FE hinge deformation", "FE kinetic: lumped masses", "PRB strain (same row)"], table,
+                  caption=f"Energy shares of every mode ({pretty(rows[0]['energy']['source'])} and PRB)",
+                  notes=["shares below 0.5 % are not listed; strain shares (hinges, bodies, springs) sum to 1",
+                         "hinge deformation: the hinge's strain energy split into bending (linear part of the "
+                         "axial stress across each slice of the neck), axial (its mean), shear and the rest "
+                         "(flexdyn.fem.energy)"])
+    warnings = [w for entry in rows for w in entry["energy"]["warnings"]]
+    section.items(warnings or ["no mode breaks the PRB premises by these rules"], "What the shares say")
+
+
+def _frf_figure(frf: dict):
+    """|H| and phase of the receptance from the input to the output of every model, overlaid."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(7.5, 5), layout="constrained")
+    mag, phase = fig.subplots(2, 1, sharex=True)
+    for name, response in frf["responses"].items():
+        h = np.asarray(response.H[(frf["input"], frf["output"])])
+        mag.loglog(frf["f"], np.abs(h) * 1e6, lw=0.9, label=pretty(name))
+        phase.semilogx(frf["f"], np.degrees(np.angle(h)), lw=0.9)
+    mag.set_ylabel("|H| (um/N)")
+    phase.set_ylabel("phase (deg)")
+    phase.set_xlabel("frequency (Hz)")
+    for ax in (mag, phase):
+        ax.grid(alpha=0.3, which="both")
+    mag.set_title(f"Receptance from {frf['input']} to {frf['output']}", fontsize=9)
+    handles, _ = mag.get_legend_handles_labels()
+    fig.legend(handles=handles, fontsize=7, loc="outside lower center", ncols=min(len(handles), 3), frameon=False)
+    return fig
+
+
+def statics_section(doc: HtmlDocument, comparison) -> dict:
+    """Amplification, port stiffness and stroke of every model, the neck stresses (FE von Mises beside the
+    closed form), and the frequency response at the output; returns the FRF as JSON (|H| in m/N)."""
+    from ..compare.statics import output_frf
+
+    study = comparison.details.get("statics") or {}
+    if not study.get("sources"):
+        return {}
+    section = doc.section("Statics and the frequency response at the output")
+    load = study["load"]
+    names = list(study["sources"])
+    section.paragraph("; ".join(study["assumptions"]) + ".")
+    ports = list(dict.fromkeys(p for src in study["sources"].values() for p in src["port_stiffness"]))
+    section.table(["quantity", *[pretty(n) for n in names]],
+                  [*[[f"stiffness at {p} (N/m)", *[study["sources"][n]["port_stiffness"].get(p) for n in names]]
+                     for p in ports],
+                   *[[f"amplification {key}", *[study["sources"][n]["amplification"].get(key) for n in names]]
+                     for key in dict.fromkeys(k for src in study["sources"].values() for k in src["amplification"])
+                     if key.startswith(f"{load['port']} ->")],
+                   *[[f"stroke at {p} (um)", *[(study["sources"][n]["stroke"].get(p, np.nan) * 1e6) for n in names]]
+                     for p in ports]],
+                  caption=f"Port stiffness (every other port free), amplification for a force at {load['port']}, "
+                          f"stroke at safety factor {load.get('safety_factor', '-')}")
+    neck = study.get("neck", {})
+    hinges = list(dict.fromkeys([*neck, *(h for src in study["sources"].values() for h in src["hinge_stresses"])]))
+    if hinges:
+        rows = []
+        largest = max([v for src in study["sources"].values() for v in src["hinge_stresses"].values()] or [0.0])
+        for h in hinges:
+            fe = neck.get(h, {})
+            prb = [study["sources"][n]["hinge_stresses"].get(h, np.nan) for n in names if n != "fem"]
+            rows.append([h, *[0.0 if abs(v) < 1e-9 * largest else v / 1e6 for v in prb],  # round-off shown as 0
+                         fe.get("von_mises", np.nan) / 1e6, fe.get("principal", np.nan) / 1e6,
+                         fe.get("closed_form", np.nan) / 1e6, fe.get("kt"), fe.get("moment"), fe.get("axial")])
+        section.table(["hinge", *[f"{pretty(n)} (MPa)" for n in names if n != "fem"], "FE von Mises (MPa)",
+                       "FE principal (MPa)", "closed form from FE forces (MPa)", "K_t", "FE moment (N m)",
+                       "FE axial force (N)"], rows,
+                      caption=f"Peak stress in every neck for {load.get('force', 1):g} N at {load['port']}",
+                      notes=["FE: the largest stress over the notch, at the elements' nodes; closed form: K_t 6 |M| / "
+                             "(b t^2) + |N| / (b t) with the FE section forces at the thinnest section (the "
+                             "axial part without a concentration factor)",
+                             "PRB: the bending stress from the hinge moment (revolute model: K theta; compliance "
+                             "model: with the axial force)"])
+    frf = output_frf(comparison.models, comparison.modal, comparison.output)
+    if not frf:
+        return {}
+    section.figure(_frf_figure(frf), "frf", f"Receptance from {frf['input']} to {frf['output']}: PRB models by "
+                   "direct solution with their damping, FE by modal superposition of its computed modes.")
+    return {"input": frf["input"], "output": frf["output"], "f": frf["f"].tolist(),
+            "magnitude": {n: np.abs(r.H[(frf["input"], frf["output"])]).tolist() for n, r in frf["responses"].items()}}
+
+
 def versions_section(doc: HtmlDocument, found: dict | None = None) -> dict:
     found = found or versions()
     section = doc.section("Versions")
@@ -302,16 +449,19 @@ def mechanism_document(comparison) -> tuple[HtmlDocument, dict]:
                 text += f"; the FE transient differs by {last['time_error_fem']:.3g} of a period there"
             lines.append(text)
     lines += [f"not run: {pretty(k)} ({v})" for k, v in comparison.skipped.items()]
+    lines += energy_summary(comparison)
     summary.items(lines)
     _description_section(doc, comparison)
     hinges = _hinge_section(doc, comparison)
     _modes_section(doc, comparison)
+    energy_section(doc, comparison)
+    frf = statics_section(doc, comparison)
     if comparison.dynamics:
         _dynamics_sections(doc, comparison)
     _identification_section(doc, comparison)
     _assumptions_section(doc, comparison)
     found = versions_section(doc)
-    data = {**comparison.to_json(), "hinges": hinges, "versions": found}
+    data = {**comparison.to_json(), "hinges": hinges, "versions": found, "frf": frf}
     return doc, data
 
 
