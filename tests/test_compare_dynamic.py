@@ -182,6 +182,26 @@ def test_multi_dof_model_first_mode_decay_exact_vs_integrated():
     assert result.zeta == pytest.approx(0.01, rel=1e-9)
 
 
+def test_the_released_mode_and_why_are_carried_into_the_json():
+    # a 2-DOF model released in its second mode: the record says which mode (1-based) and why, and which FE
+    # mode the FE transient released; the closed form's damped period is that mode's
+    M = np.diag([1e-3, 2e-3])
+    K = np.array([[900.0, -300.0], [-300.0, 600.0]])
+    C = modal_damping_matrix(M, K, 0.01)
+    w2, phi = scipy.linalg.eigh(K, M)
+    x0 = -1e-4 * phi[:, 1] / phi[0, 1]
+    fe = modal_superposition([np.sqrt(w2[1]) / (2 * np.pi) * 1.01], [0.01], [1.0], [-1e-4])
+    result = compare_free_decay(M, C, K, x0, np.zeros(2), [1.0, 0.0], 0.1, fem_response=fe, mode=2,
+                                mode_reason="chosen with --mode 2", fem_mode=3, fem_mode_reason="its partner")
+    assert result.damped_period == pytest.approx(2 * np.pi / np.sqrt(w2[1] * (1 - 0.01**2)), rel=1e-9)
+    data = result.to_dict()
+    assert (data["mode"], data["mode_reason"]) == (2, "chosen with --mode 2")
+    assert (data["fem_mode"], data["fem_mode_reason"]) == (3, "its partner")
+    # without an FE transient there is no FE mode to name; without a chosen mode the keys are there, empty
+    bare = compare_free_decay(M, C, K, x0, np.zeros(2), [1.0, 0.0], 0.1, fem_mode=3).to_dict()
+    assert bare["mode"] is None and bare["mode_reason"] == "" and "fem_mode" not in bare
+
+
 def test_modal_damping_matrix_gives_every_mode_its_ratio():
     M = np.diag([1.0, 3.0, 2.0])
     K = np.array([[5.0, -2.0, 0.0], [-2.0, 6.0, -1.0], [0.0, -1.0, 4.0]]) * 1e3

@@ -1,6 +1,7 @@
 """Per-mode comparison, the whole-mechanism comparison and ``flexdyn compare`` on the command line."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -197,3 +198,64 @@ def test_3d_out_of_plane_modes_are_set_aside():
     assert kept.details["out_of_plane_frequencies"] == [50.0, 120.0]
     assert kept.port_shapes["tip"].tolist() == [1.0]
     np.testing.assert_array_equal(kept.shapes[:, 0], membrane.ravel())
+
+
+PIEZO = str(Path(__file__).parent / "mechanisms" / "piezo-amplifier-1-5.toml")
+
+
+def test_cli_mode_chooses_the_decayed_mode_and_says_why(capsys):
+    # the 1:5 piezo lever: by default the working mode 2 (the smallest effective mass at the output, 8 g against
+    # 60 kg for the input block's parasitic rotation); --mode 1 releases the parasitic one instead
+    assert main(["compare", PIEZO, "--no-fem", "--json", "--duration", "0.01"]) == 0
+    dyn = json.loads(capsys.readouterr().out)["dynamics"][0]
+    assert dyn["mode"] == 2 and "smallest effective mass" in dyn["mode_reason"]
+    assert main(["compare", PIEZO, "--no-fem", "--json", "--duration", "0.01", "--mode", "1"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["dynamics"][0]["mode"] == 1 and "--mode 1" in data["dynamics"][0]["mode_reason"]
+    # the closed form's damped period is that of PRB mode 1 now
+    f1 = data["modes"][0]["prb"]["frequency"]
+    assert data["dynamics"][0]["damped_period"] == pytest.approx(1 / (f1 * np.sqrt(1 - 0.01**2)), rel=1e-6)
+    assert main(["compare", PIEZO, "--no-fem", "--duration", "0.01"]) == 0
+    assert "free decay of PRB mode 2" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command", ["compare", "report"])
+@pytest.mark.parametrize("mode", ["0", "3", "-1"])
+def test_cli_bad_mode_exits_2_naming_the_range(command, mode, tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = [command, PIEZO, "--no-fem", "--mode", mode] + (["--out", str(out)] if command == "report" else [])
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert f"mode {mode}" in err and "1 to 2" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_a_measurement_that_matches_nothing_gets_a_note_not_a_column_nor_the_decay(capsys):
+    from flexdyn.cli.compare import _print
+    from flexdyn.mechanism import load
+
+    # the lever runs at 82 Hz; a "measured" mode at 30 Hz (a factor 2.7 off) with zeta 0.05 matches nothing
+    measured = ModalResult(np.array([30.0]), np.array([0.05]), model="measured")
+    result = compare_mechanism(load("single-hinge-lever"), [measured], fem=False, modes=2, duration=0.3)
+    table = result.modes
+    assert table.unmatched == {"measured": [30.0]}
+    assert "measured" not in table.columns and table.reference == "prb_compliance"
+    # the free decay does not take the damping of a mode that matched nothing: the file's 0.0088
+    assert result.dynamics[0].zeta == pytest.approx(0.0088)
+    assert any("no measured mode matches PRB mode 1" in a for a in result.assumptions)
+    _print(result)
+    out = capsys.readouterr().out
+    header = next(line for line in out.splitlines() if "┃" in line)
+    assert "measured" not in header
+    assert "measured: 30 Hz matches no model mode within a factor 1.5 in frequency" in out
+
+
+def test_a_measured_mode_is_matched_to_its_row_and_damps_the_decay():
+    from flexdyn.mechanism import load
+
+    # measured at 81 Hz (the PRB's 82 Hz mode, within the factor 1.5) with zeta 0.0120: on row 1, and the decay
+    # of PRB mode 1 takes its damping ratio
+    measured = ModalResult(np.array([81.0]), np.array([0.0120]), model="measured")
+    result = compare_mechanism(load("single-hinge-lever"), [measured], fem=False, modes=2, duration=0.3)
+    assert result.modes.rows()[0]["measured"]["frequency"] == 81.0
+    assert result.dynamics[0].zeta == pytest.approx(0.0120)
