@@ -355,7 +355,7 @@ def prb_mode_shape_figure(model, modal, modes: int = 3, fig=None):
         _label_shape_axes(ax, i == 0)
         ax.set_title(f"mode {i + 1}: {_hz(modal.frequencies[i])} Hz", fontsize=9)
     source = SOURCE_NAMES.get(modal.model, f"PRB ({modal.model})")
-    fig.suptitle(f"Mode shapes, {source}: dashed at rest, blue displaced (exaggerated)", fontsize=9)
+    fig.suptitle(f"Mode shapes, {source}\ndashed at rest, blue displaced (exaggerated)", fontsize=9)
     return fig
 
 
@@ -391,7 +391,7 @@ def fem_mode_shape_figure(model, modal, modes: int = 3, fig=None):
         _label_shape_axes(ax, i == 0)
         ax.set_title(f"mode {i + 1}: {_hz(modal.frequencies[i])} Hz", fontsize=9)
     fig.colorbar(shading, ax=list(axes), shrink=0.8, label="|u| / max |u| (1)")
-    fig.suptitle(f"FE mode shapes ({model.idealization}, {modal.details.get('ndof', '?')} DOF): grey at rest, "
+    fig.suptitle(f"FE mode shapes ({model.idealization}, {modal.details.get('ndof', '?')} DOF)\ngrey at rest, "
                  "coloured displaced (exaggerated)", fontsize=9)
     return fig
 
