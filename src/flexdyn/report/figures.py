@@ -471,7 +471,7 @@ def frequency_figure(table, ax=None, names: dict[str, str] | None = None):
     its difference from the reference source. ``names`` maps source keys to display names.
     """
     names = {**SOURCE_NAMES, **(names or {})}
-    sources = list(table.sources)
+    sources = list(getattr(table, "columns", table.sources))  # a measurement that matched nothing: no entry
     count = table.count
     if ax is None:
         _, ax = plt.subplots(figsize=(7.5, 1.7 + 0.22 * count * len(sources)), layout="constrained")
