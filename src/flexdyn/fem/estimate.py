@@ -4,8 +4,10 @@ gmsh has no budget: a 3D request for a shipped example once ran past 15 minutes 
 size field of :func:`flexdyn.fem.mesh` is known in closed form (``h(x) / elements_across_neck`` in a neck,
 growing by ``grading`` per unit distance, capped at ``body_size``), so the element count is its density
 integrated over the part: a triangle of size h covers about sqrt(3)/4 h^2, a tetrahedron about h^3 / (6 sqrt 2),
-so the counts are proportional to the integral of h^-2 over the area (2D) and of h^-3 over the volume (3D, the
-field does not depend on z; a plate thinner than the local size still has one layer of elements). The integral
+so the counts follow the integral of h^-2 over the area (2D) and of h^-3 over the volume (3D, the field does
+not depend on z; a plate thinner than the local size still has one layer of elements): DOFs = c I^alpha, with
+alpha 0.94 in 2D and 0.75 in 3D as measured (gmsh's tetrahedra come out smaller than asked where the field is
+coarse). The integral
 is taken over the moving part only (the clamped nodes carry no DOF) on a quadtree refined until every cell is
 at most twice the local size, so its cost follows the answer, not the bounding box, and is capped.
 
