@@ -123,10 +123,9 @@ class ModeComparison:
                 found[name] = rest
         return found
 
-    @staticmethod
-    def methods(entry: dict) -> list[tuple[str, dict]]:
+    def methods(self, entry: dict) -> list[tuple[str, dict]]:
         """The (source, item) pairs of a row of :meth:`rows`, without the row's own keys."""
-        return [(name, item) for name, item in entry.items() if isinstance(item, dict)]
+        return [(name, entry[name]) for name in self.sources if isinstance(entry.get(name), dict)]
 
     def rows(self) -> list[dict]:
         """One dict per row: ``mode`` (row number), ``anchor``, ``mac`` (PRB-FE pair or None) and each source's
