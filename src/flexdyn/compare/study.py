@@ -7,10 +7,11 @@ of the PRB model and the FE transient (:func:`compare_free_decay`). A method tha
 (no drawing for FE, a hinge without profile for the compliance model) is listed in ``skipped`` with the reason,
 never silently left out.
 
-The free decay: the lowest mode of the PRB model that moves the output, released from rest with the output
-displaced by ``-amplitude`` (so the first velocity peak is positive, as in the paper's tables); the FE transient
-is the same experiment on the lowest FE mode that moves the output (modal superposition, exact in time). Modal
-damping: every mode gets the damping ratio of the decay.
+The free decay: the PRB mode that dominates the output (the smallest effective mass there; ``mode`` chooses
+another), released from rest with the output displaced by ``-amplitude`` (so the first velocity peak is
+positive, as in the paper's tables); the FE transient is the same experiment on the FE mode paired with it by
+shape (modal superposition, exact in time). Modal damping: every mode gets the damping ratio of the decay, the
+measured one only from a measured mode matched to the released mode.
 """
 
 from __future__ import annotations
