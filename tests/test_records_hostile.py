@@ -520,7 +520,9 @@ def test_a_truncated_wav_is_refused_with_both_counts(tmp_path, capsys):
         (np.array(["1.0", "2.0"] * 100), 1e-3, "text"),
         (np.exp(-np.arange(400) / 100.0) * np.exp(0.5j * np.arange(400)), 1e-3, "imaginary"),
         (np.array([True, False] * 100), 1e-3, "booleans"),
-        (np.zeros((3, 200)), 1e-3, "one-dimensional"),
+        # a 2-D array is read like the same array saved as NPY (channels along the short axis): a 3-D one is not
+        (np.zeros((2, 3, 200)), 1e-3, "one-dimensional"),
+        (np.zeros((3, 200)), 1e-3, "constant"),
         (np.cos(np.arange(400.0)), 0.0, "dt = 0"),
         (np.cos(np.arange(400.0)), float("nan"), "dt = nan"),
         (np.cos(np.arange(400.0)), "fast", "dt = 'fast'"),

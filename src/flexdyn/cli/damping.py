@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
+import numpy as np
 import typer
 from rich.text import Text
 
@@ -12,7 +13,7 @@ from ..errors import InputError
 from ..outputs import check_target, write_json
 from ._common import console, print_json
 
-__all__ = ["register"]
+__all__ = ["p_text", "register"]
 
 _HELP = (
     "Identify frequency and damping of the modes in free-decay records (CSV, NPY, UFF 58, WAV).\n\n"
@@ -68,15 +69,31 @@ def _split_after(tokens: list[str]) -> tuple[list[str], list[str]]:
     return before, after
 
 
+def _number(value, spec: str, missing: str = "-") -> str:
+    """``value`` formatted, or ``missing`` when it is absent or not finite (a table never shows "nan")."""
+    if value is None or not np.isfinite(value):
+        return missing
+    return format(value, spec)
+
+
+def p_text(p: float) -> str:
+    """A p-value as a table shows it: ``p < 1e-16`` below double precision's resolution of 1 - p, never 0."""
+    if p is None or not np.isfinite(p):
+        return "p not available"
+    return "p < 1e-16" if p < 1e-16 else f"p = {p:.3g}"
+
+
 def _mode_table(title, result):
     from rich.table import Table
 
     table = Table(title=title)
-    for column in ("f_d [Hz]", "± std", "zeta", "± std", "amplitude", "uncertainty"):
+    for column in ("f_d [Hz]", "± std", "zeta", "± std", "std (CRLB)", "std (onset)", "amplitude", "uncertainty"):
         table.add_column(column, justify="right")
     for m in result.modes:
-        table.add_row(f"{m.frequency:.6g}", f"{m.frequency_std:.2g}", f"{m.damping_ratio:.5g}",
-                      f"{m.damping_ratio_std:.2g}", f"{m.amplitude:.4g}", m.uncertainty)
+        table.add_row(_number(m.frequency, ".6g"), _number(m.frequency_std, ".2g"), _number(m.damping_ratio, ".5g"),
+                      _number(m.damping_ratio_std, ".2g"), _number(m.damping_ratio_std_crlb, ".2g"),
+                      _number(m.damping_ratio_std_onset, ".2g", missing="not assessed"),
+                      _number(m.amplitude, ".4g"), m.uncertainty)
     return table
 
 
@@ -86,12 +103,34 @@ def _summary_table(title, summaries):
     table = Table(title=title)
     for column in ("f_d [Hz]", "std", "zeta mean", "std", "95 % CI", "std/mean", "scatter/CRLB", "records"):
         table.add_column(column, justify="right")
+    clipped = False
     for s in summaries:
         rel = s.damping_ratio_std / s.damping_ratio if s.damping_ratio else float("nan")
-        table.add_row(f"{s.frequency:.6g}", f"{s.frequency_std:.2g}", f"{s.damping_ratio:.5g}",
-                      f"{s.damping_ratio_std:.2g}", f"{s.damping_ratio_ci[0]:.4g} .. {s.damping_ratio_ci[1]:.4g}",
-                      f"{rel:.1%}", f"{s.scatter_over_bound:.3g}", str(s.records))
+        clipped |= s.damping_ratio_ci_clipped
+        low = "0*" if s.damping_ratio_ci_clipped else _number(s.damping_ratio_ci[0], ".4g")
+        table.add_row(_number(s.frequency, ".6g"), _number(s.frequency_std, ".2g"), _number(s.damping_ratio, ".5g"),
+                      _number(s.damping_ratio_std, ".2g"), f"{low} .. {_number(s.damping_ratio_ci[1], '.4g')}",
+                      _number(100 * rel, ".1f") + (" %" if np.isfinite(rel) else ""),
+                      _number(s.scatter_over_bound, ".3g"), str(s.records))
+    caption = ["std and scatter/CRLB need two records or more ('-' otherwise)"] if any(
+        s.records < 2 for s in summaries) else []
+    if clipped:
+        caption.append("* lower limit clipped at 0 (a damping ratio is positive)")
+    table.caption = "; ".join(caption) or None
     return table
+
+
+def _not_reported(result) -> str:
+    """One line: how many candidates were not reported, the out-of-band ones first."""
+    counts = result.out_of_band
+    other = len(result.dropped) - counts["fitted"] - counts["not_fitted"]
+    parts = []
+    if result.band is not None:
+        parts.append(f"{counts['fitted']} out-of-band term(s) fitted jointly and not reported, "
+                     f"{counts['not_fitted']} out-of-band candidate(s) not fitted")
+    if other:
+        parts.append(f"{other} other candidate(s) not reported")
+    return "  " + "; ".join(parts) + " (reasons in --json 'dropped')" if parts else ""
 
 
 def _print_results(label, results, summaries):
@@ -105,8 +144,8 @@ def _print_results(label, results, summaries):
         for assumption in result.assumptions:
             if assumption not in shared:
                 console.print(f"  assumed: {assumption}")
-        if result.dropped:
-            console.print(f"  {len(result.dropped)} candidate(s) not reported (reasons in --json 'dropped')")
+        if _not_reported(result):
+            console.print(_not_reported(result))
         for warning in result.warnings:
             console.print(f"  [yellow]warning[/yellow]: {escape(warning)}", markup=True)
     if shared:
@@ -117,8 +156,10 @@ def _print_results(label, results, summaries):
         console.print(_summary_table(f"{label}across {len(results)} records", summaries))
 
 
-def _save_figures(folder: Path, results, comparison):
+def _save_figures(folder: Path, results, comparison, band=None):
     import matplotlib.pyplot as plt
+
+    from ..identify import stabilisation
 
     used = set()
     for result in results:
@@ -130,6 +171,13 @@ def _save_figures(folder: Path, results, comparison):
             fig = result.plot(kind)
             for suffix in ("png", "svg"):
                 fig.savefig(folder / f"{stem}_{kind}.{suffix}", dpi=120)
+            plt.close(fig)
+        if result.method in ("nls", "pencil"):
+            diagram = stabilisation(result.record, band=band)
+            diagram.to_csv(folder / f"{stem}_stabilisation.csv")
+            fig = diagram.plot(modes=result.modes)
+            for suffix in ("png", "svg"):
+                fig.savefig(folder / f"{stem}_stabilisation.{suffix}", dpi=120)
             plt.close(fig)
     if comparison is not None:
         fig = comparison.plot()
@@ -221,7 +269,7 @@ def register(app: typer.Typer) -> None:
             from ..outputs import output_folder
 
             with output_folder(out) as staging:
-                _save_figures(staging, before + after, comparison)
+                _save_figures(staging, before + after, comparison, band=band_hz)
                 write_json(staging / "damping.json", data)
         if as_json:
             print_json(data)
@@ -232,16 +280,19 @@ def register(app: typer.Typer) -> None:
             c = comparison
             console.rule(Text(f"before -> after, mode near {c.frequency:.5g} Hz", style="bold"))
             console.print(f"  zeta {sum(c.zeta_before) / len(c.zeta_before):.5g} -> "
-                          f"{sum(c.zeta_after) / len(c.zeta_after):.5g}: ratio {c.zeta_ratio:.4g}, "
-                          f"{c.confidence:.0%} CI [{c.zeta_ratio_ci[0]:.4g}, {c.zeta_ratio_ci[1]:.4g}] "
-                          f"({c.interval}), p = {c.p_value:.3g}")
-            console.print(f"  frequency shift {c.frequency_shift:+.4g} Hz, CI [{c.frequency_shift_ci[0]:+.4g}, "
-                          f"{c.frequency_shift_ci[1]:+.4g}]")
-            console.print(f"  2 % settling time {c.settling_time_before:.4g} s -> {c.settling_time_after:.4g} s "
-                          f"(reduction {c.settling_time_reduction:.1%})")
-            console.print(f"  peak amplitude {c.peak_amplitude_before:.4g} -> {c.peak_amplitude_after:.4g} "
-                          f"(reduction {c.peak_amplitude_reduction:.1%})")
+                          f"{sum(c.zeta_after) / len(c.zeta_after):.5g}: ratio {_number(c.zeta_ratio, '.4g')}, "
+                          f"{c.confidence:.0%} CI [{_number(c.zeta_ratio_ci[0], '.4g')}, "
+                          f"{_number(c.zeta_ratio_ci[1], '.4g')}] ({c.interval}), {p_text(c.p_value)}")
+            console.print(f"  frequency shift {_number(c.frequency_shift, '+.4g')} Hz, CI "
+                          f"[{_number(c.frequency_shift_ci[0], '+.4g')}, {_number(c.frequency_shift_ci[1], '+.4g')}]")
+            console.print(f"  2 % settling time {_number(c.settling_time_before, '.4g')} s -> "
+                          f"{_number(c.settling_time_after, '.4g')} s (reduction "
+                          f"{_number(100 * c.settling_time_reduction, '.1f')} %)")
+            console.print(f"  peak amplitude {_number(c.peak_amplitude_before, '.4g')} -> "
+                          f"{_number(c.peak_amplitude_after, '.4g')} (reduction "
+                          f"{_number(100 * c.peak_amplitude_reduction, '.1f')} %)")
             for note in c.assumptions:
                 console.print(f"  note: {note}")
         if out is not None:
-            console.print(f"figures and damping.json written to {out}/")
+            console.print(f"figures (fit, envelope, spectrum, stabilisation diagram with its poles as CSV) and "
+                          f"damping.json written to {out}/")

@@ -2,7 +2,8 @@
 
 Read a record (:func:`read_record`: CSV, NPY, UFF 58, WAV; :func:`write_record` writes them), :func:`identify`
 its modes (default: variable-projection least squares started from the matrix pencil, CRLB uncertainties),
-:func:`summarize` repeated impacts, :func:`compare_treatments` before and after a damping treatment.
+:func:`summarize` repeated impacts, :func:`compare_treatments` before and after a damping treatment,
+:func:`stabilisation` draws the stabilisation diagram (model order against frequency).
 :mod:`.synthetic` makes records with known truth, including the paper's test.
 
 Examples
@@ -20,6 +21,7 @@ from .crlb import crlb, crlb_single_mode_asymptotic
 from .readers import read_record
 from .record import Record
 from .results import DroppedMode, IdentificationResult, IdentifiedMode, ModeSummary, summarize
+from .stabilisation import StabilisationResult, stabilisation
 from .writers import write_record
 
 __all__ = [
@@ -29,12 +31,14 @@ __all__ = [
     "IdentifiedMode",
     "ModeSummary",
     "Record",
+    "StabilisationResult",
     "TreatmentComparison",
     "compare_treatments",
     "crlb",
     "crlb_single_mode_asymptotic",
     "identify",
     "read_record",
+    "stabilisation",
     "summarize",
     "synthetic",
     "write_record",

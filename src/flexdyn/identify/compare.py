@@ -10,8 +10,8 @@ Damping ratio ``R = mean(zeta_after) / mean(zeta_before)``:
   Welch-Satterthwaite degrees of freedom; and Welch's t-test of equal mean damping (``p_value``).
 - ``bootstrap``: records resampled with replacement within each side (2000 times, seeded), percentile interval.
 
-With a single record on a side the scatter across records is unknown; the per-record uncertainty (CRLB) is used
-instead and an assumption says so: such an interval is a lower bound, since real repeat-to-repeat scatter is
+With a single record on a side the scatter across records is unknown; the per-record uncertainty (CRLB and onset
+parts) is used instead and an assumption says so: such an interval is a lower bound, since real repeat-to-repeat scatter is
 usually far above the CRLB.
 
 Also: frequency shift (after - before, with interval), 2 % settling time ``ln(50) / sigma`` and peak amplitude
@@ -166,8 +166,8 @@ def compare_treatments(
     assumptions = [f"compared mode: nearest to {frequency:.5g} Hz in every record"]
     if min(zb.size, za.size) < 2:
         assumptions.append(
-            "one record on a side: its interval uses the per-record uncertainty (CRLB), a lower bound on the real "
-            "repeat-to-repeat scatter; repeat the test"
+            "one record on a side: its interval uses the per-record uncertainty (CRLB and onset parts), a lower "
+            "bound on the real repeat-to-repeat scatter; repeat the test"
         )
     ratio = float(za.mean() / zb.mean())
     quantile = 0.5 + confidence / 2

@@ -335,7 +335,7 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
             mask[remove] = False
             sigma, omega, is_nuisance = sigma[mask], omega[mask], is_nuisance[mask]
             if not np.any(~is_nuisance):
-                raise InputError(f"no significant decaying mode in the record: {refusal_reasons(dropped)}")
+                raise InputError(f"no decay: no significant decaying mode in the record: {refusal_reasons(dropped)}")
         else:
             fit = varpro_fit(y, dt, sigma, omega, offset=True)
             sigma, omega = fit.sigma, fit.omega

@@ -1,5 +1,6 @@
 """Figures of identification results (matplotlib, no screen needed): fit and residual, envelope, spectrum,
-estimators side by side, and the overlaid decays before and after a treatment (the paper's Fig. 16)."""
+estimators side by side, the overlaid decays before and after a treatment (the paper's Fig. 16) and the
+stabilisation diagram."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy.signal import hilbert
 
-__all__ = ["plot_estimator_comparison", "plot_result", "plot_treatments"]
+__all__ = ["plot_estimator_comparison", "plot_result", "plot_stabilisation", "plot_treatments"]
 
 
 def _measured(result):
@@ -114,5 +115,35 @@ def plot_treatments(comparison, quantity: str = "velocity"):
         f"zeta ratio {comparison.zeta_ratio:.3g} [{comparison.zeta_ratio_ci[0]:.3g}, "
         f"{comparison.zeta_ratio_ci[1]:.3g}] ({comparison.interval}, {comparison.confidence:.0%})"
     )
+    fig.tight_layout()
+    return fig
+
+
+def plot_stabilisation(diagram, modes=(), ax=None):
+    """Model order against frequency: stable poles filled, the others small crosses, the band shaded and the
+    reported ``modes`` (IdentifiedMode) marked by dashed lines; returns the Figure."""
+    fig = ax.figure if ax is not None else plt.figure(figsize=(8, 5))
+    ax = ax or fig.add_subplot()
+    if diagram.band is not None:
+        lo, hi = diagram.band
+        ax.axvspan(lo, hi, color="C2", alpha=0.08, lw=0, label=f"analysed band {lo:g}-{hi:g} Hz")
+        margin = 0.05 * (hi - lo)
+        ax.set_xlim(max(lo - margin, 0.0), hi + margin)
+    elif diagram.stable.any():
+        ax.set_xlim(0.0, 1.1 * float(diagram.frequency[diagram.stable].max()))
+    unstable = ~diagram.stable
+    ax.plot(diagram.frequency[unstable], diagram.order[unstable], "x", ms=3, color="0.6", mew=0.6,
+            label="not stable")
+    ax.plot(diagram.frequency[diagram.stable], diagram.order[diagram.stable], "o", ms=3.5, color="C0",
+            label="stable pole")
+    for k, m in enumerate(modes):
+        ax.axvline(m.frequency, color="C3", ls="--", lw=0.7, label="reported mode" if k == 0 else None)
+    ax.set_xlabel("damped natural frequency f_d [Hz]")
+    ax.set_ylabel("model order [number of modes]")
+    ax.set_ylim(0, int(diagram.order.max()) + 1 if diagram.order.size else 1)
+    ax.set_title(f"stabilisation diagram{': ' + diagram.source if diagram.source else ''}", fontsize=10)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+              title=f"stable: f within {diagram.frequency_tolerance:.0%},\nzeta within "
+                    f"{diagram.damping_tolerance:.0%} of the next order", title_fontsize=7)
     fig.tight_layout()
     return fig

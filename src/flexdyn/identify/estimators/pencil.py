@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PencilResult", "matrix_pencil"]
+__all__ = ["PencilResult", "matrix_pencil", "pencil_poles_by_order"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,60 @@ def _marchenko_pastur_noise(singular_values: np.ndarray, rows: int, cols: int) -
     # the median is a robust estimate as long as fewer than half the components are signal.
     median = float(np.median(singular_values))
     return median / np.sqrt(max(rows, 1))
+
+
+def _subspace(x, dt, max_lag, max_rows, f_max):
+    """(samples used, their interval, stride, singular values, right singular vectors, Hankel shape)."""
+    x = np.asarray(x, dtype=float)
+    stride = 1
+    if f_max is not None and f_max > 0:
+        stride = max(1, int(np.floor(1.0 / (2.2 * f_max * dt))))
+    # Use enough of the record: stride so that max_rows samples span it, within the alias limit.
+    stride = min(stride, max(1, int(np.ceil(x.size / max_rows))))
+    y = x[::stride][:max_rows]
+    dts = dt * stride
+    lag = int(min(max_lag, max(2, y.size // 3)))
+    hankel = np.lib.stride_tricks.sliding_window_view(y, lag + 1)
+    # Right singular vectors and singular values from the Gram matrix (one matrix product, much cheaper than a
+    # QR of the tall Hankel matrix); squaring the condition number costs nothing that matters here, the signal
+    # components stand far above the noise ones and double precision holds both.
+    gram = hankel.T @ hankel
+    eigenvalues, eigenvectors = np.linalg.eigh(gram)
+    order_desc = np.argsort(eigenvalues)[::-1]
+    singular_values = np.sqrt(np.clip(eigenvalues[order_desc], 0.0, None))
+    vt = eigenvectors[:, order_desc].T
+    return y, dts, stride, singular_values, vt, hankel.shape
+
+
+def _poles(vt, order, dts):
+    """Continuous-time poles ``s`` of the rank-``order`` signal subspace (shift invariance, least squares)."""
+    v = vt[:order].conj().T
+    z = np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:])
+    z = z[np.abs(z) > 0]
+    return np.log(z) / dts
+
+
+def pencil_poles_by_order(x, dt, ranks, max_lag=250, max_rows=8000, f_max=None):
+    """Poles ``(sigma, omega)`` (positive frequencies) at each rank in ``ranks`` from one decomposition.
+
+    What a stabilisation diagram needs: the signal subspace is computed once, and each rank only takes its
+    leading singular vectors.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(2000) / 1000.0
+    >>> x = np.exp(-2 * t) * np.cos(2 * np.pi * 50 * t)
+    >>> [np.round(omega / (2 * np.pi), 6).tolist() for _, omega in pencil_poles_by_order(x, 1e-3, [2])]
+    [[50.0]]
+    """
+    _, dts, _, _, vt, (_, cols) = _subspace(x, dt, max_lag, max_rows, f_max)
+    result = []
+    for rank in ranks:
+        s = _poles(vt, int(min(max(rank, 1), cols - 1)), dts)
+        keep = s.imag > 0
+        result.append((-s.real[keep], s.imag[keep]))
+    return result
 
 
 def matrix_pencil(
@@ -80,26 +134,8 @@ def matrix_pencil(
     >>> [round(float(v), 6) for v in (result.omega[0] / (2 * np.pi), result.sigma[0])]
     [50.0, 2.0]
     """
-    x = np.asarray(x, dtype=float)
-    stride = 1
-    if f_max is not None and f_max > 0:
-        stride = max(1, int(np.floor(1.0 / (2.2 * f_max * dt))))
-    # Use enough of the record: stride so that max_rows samples span it, within the alias limit.
-    stride = min(stride, max(1, int(np.ceil(x.size / max_rows))))
-    y = x[::stride][:max_rows]
-    dts = dt * stride
+    y, dts, stride, singular_values, vt, (rows, cols) = _subspace(x, dt, max_lag, max_rows, f_max)
     n = y.size
-    lag = int(min(max_lag, max(2, n // 3)))
-    hankel = np.lib.stride_tricks.sliding_window_view(y, lag + 1)
-    # Right singular vectors and singular values from the Gram matrix (one matrix product, much cheaper than a
-    # QR of the tall Hankel matrix); squaring the condition number costs nothing that matters here, the signal
-    # components stand far above the noise ones and double precision holds both.
-    gram = hankel.T @ hankel
-    eigenvalues, eigenvectors = np.linalg.eigh(gram)
-    order_desc = np.argsort(eigenvalues)[::-1]
-    singular_values = np.sqrt(np.clip(eigenvalues[order_desc], 0.0, None))
-    vt = eigenvectors[:, order_desc].T
-    rows, cols = hankel.shape
     noise_std = _marchenko_pastur_noise(singular_values, rows, cols)
     if order is None:
         edge = noise_std * (np.sqrt(rows) + np.sqrt(cols))
@@ -114,10 +150,7 @@ def matrix_pencil(
     if order == 0:
         empty = np.array([])
         return PencilResult(empty, empty, empty.astype(complex), singular_values, 0, noise_std, stride, criterion)
-    v = vt[:order].conj().T
-    z = np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:])
-    z = z[np.abs(z) > 0]
-    s = np.log(z) / dts
+    s = _poles(vt, order, dts)
     # Complex amplitudes by linear least squares on the samples the pencil used.
     t = np.arange(n) * dts
     with np.errstate(over="ignore", invalid="ignore"):
