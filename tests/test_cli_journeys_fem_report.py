@@ -72,7 +72,9 @@ def test_fem_json_states_its_units_and_the_effective_mass_definition(capsys):
     # effective masses of 10^4 kg at the ports of a 0.1 kg bridge amplifier came with no unit and no definition
     assert main(["fem", "single-hinge-lever", "--elements-across-neck", "1", "--modes", "2", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["units"] == {"frequency": "Hz", "damping_ratio": "1", "effective_mass": "kg"}
+    # every quantity of the JSON states its unit; the run's size and cost (mass, memory, time) came later
+    assert data["units"].items() >= {"frequency": "Hz", "damping_ratio": "1", "effective_mass": "kg"}.items()
+    assert data["units"]["peak_memory"] == "B" and data["units"]["wall_time"] == "s"
     assert any(a.startswith("effective mass at a port: 1 / phi^2") for a in data["assumptions"])
     # independent check of the definition: the first mode is the lever (60 x 10 x 10 mm steel, x from 4.7 to
     # 64.7 mm) turning rigidly about the hinge centre, so 1 / phi_tip^2 = J / L_tip^2 with J its moment of inertia
