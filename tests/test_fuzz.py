@@ -178,3 +178,49 @@ def test_the_default_free_decay_is_kept_within_1e4_periods_of_the_fastest_mode()
     # 40 periods of the decay's own mode (4 s)
     assert abs(free_decay_duration(10.0, 0.001, shortest_period=1e-3) - 10.0) < 1e-12
     assert abs(free_decay_duration(10.0, 0.001, shortest_period=1e-5) - 4.0) < 1e-12
+
+
+HINGE_ON_AXIS_PORT = """
+length_unit = "mm"
+material = "AISI 1045"
+plate = { thickness = "10 mm" }
+[[body]]
+name = "ground"
+fixed = true
+outline = [[-10, -20], [10, -20], [10, -4.7], [-10, -4.7]]
+[[body]]
+name = "arm"
+outline = [[-5, 4.7], [5, 4.7], [5, 40], [-5, 40]]
+[[hinge]]
+name = "H"
+between = ["ground", "arm"]
+at = [0, 0]
+axis = "90 deg"
+profile = { type = "circular", R = "4.7 mm", t = "0.6 mm" }
+[[port]]
+name = "radial"
+body = "arm"
+at = [4e-14, 30]
+direction = [0, 1]
+[[port]]
+name = "tip"
+body = "arm"
+at = [0, 40]
+direction = [1, 0]
+"""
+
+
+def test_an_initial_displacement_of_a_port_that_cannot_move_is_refused(tmp_path):
+    # Found by bench/fuzz.py: a port on the hinge's axis line pointing at the hinge moves 4e-14 m per rad (the
+    # drawing's round-off), so "1 um there" meant a rotation of ~1e10 rad; the nonlinear simulation then ran for
+    # hours. The port along the arm (r = 0, radial direction) cannot be displaced; the tip (r = 40 mm,
+    # tangential) can.
+    path = tmp_path / "radial.toml"
+    path.write_text(HINGE_ON_AXIS_PORT)
+    for extra in ([], ["--nonlinear", "--duration", "5 ms"]):
+        outcome = run_command(["simulate", str(path), "--excite", "initial-displacement:radial:1 um", "--samples",
+                               "11", *extra])
+        assert outcome.code == 2 and "'radial': the port cannot move" in outcome.err, outcome.err
+    outcome = run_command(["simulate", str(path), "--excite", "initial-displacement:tip:1 um", "--samples", "11",
+                           "--json"])
+    assert outcome.code == 0, outcome.err

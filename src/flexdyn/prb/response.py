@@ -122,6 +122,33 @@ class Excitation:
         return text + (f" from {self.start:g} s" if self.start else "") + f" at '{self.port}'"
 
 
+# A port whose motion along its direction is below this fraction of the mechanism's radius of gyration per unit
+# of the coordinates' motion does not move: its row is round-off of the drawing's coordinates (a port on a
+# hinge's axis line, pointing at the hinge), and an initial state scaled to move it is ~1e12 rad.
+_STILL_PORT = 1e-10
+
+
+def _port_cannot_move(model, port: str, row: np.ndarray) -> bool:
+    """Whether ``row`` (the port's displacement per coordinate) is zero or round-off.
+
+    Unit-free test: m * (row M^-1 row) is (r / rho)^2 for a port at lever r on a body of radius of gyration rho
+    (m the moving mass of the drawing); a length port of a drawing with mass compares it with ``_STILL_PORT``^2.
+    """
+    if not np.any(row):
+        return True
+    mech = getattr(model, "mechanism", None)
+    if mech is None or model.port_units.get(port, "m") != "m":
+        return False
+    mass = sum(b.mass for b in mech.bodies if not b.fixed) + sum(p.mass for p in mech.point_masses)
+    if not (mass > 0 and np.isfinite(mass)):
+        return False
+    try:
+        mobility = float(row @ np.linalg.solve(model.M, row))
+    except np.linalg.LinAlgError:
+        return False
+    return 0.0 <= mass * mobility < _STILL_PORT**2
+
+
 def initial_state(model, excitations) -> np.ndarray:
     """``[z0, z0']`` from the initial-displacement and initial-velocity excitations (superposed)."""
     n = model.dof
@@ -130,8 +157,10 @@ def initial_state(model, excitations) -> np.ndarray:
         if not e.is_initial:
             continue
         row = model.port(e.port)
-        if not np.any(row):
-            raise InputError(f"{e.kind} at '{e.port}': the port cannot move")
+        if _port_cannot_move(model, e.port, row):
+            raise InputError(f"{e.kind} at '{e.port}': the port cannot move along its direction (the mechanism's "
+                             "motion there is at round-off level: a port on a hinge's axis line pointing at it?); "
+                             "choose another port or direction")
         matrix = model.K if e.kind == "initial-displacement" else model.M
         shape = np.linalg.solve(matrix, row)
         shape *= e.amplitude / (row @ shape)
