@@ -4,8 +4,9 @@ Draws ``--n`` mechanism descriptions (built valid, broken by one rule, broken in
 in equal shares) and ``--n`` measurement records from the strategies in ``tests/strategies.py``, runs each
 through the public entry point ``flexdyn.cli.main`` in this process and checks every outcome: exit status 0
 or 2, with 2 exactly one ``flexdyn: error:`` message naming the file and no traceback, valid input accepted and
-broken input refused. Prints the counts of exit statuses per command and expectation, the number of
-tracebacks (must be 0) and of rule violations with the first reproducers, and the elapsed time.
+broken input refused, within ``--timeout`` seconds per command. Prints the counts of exit statuses per
+command and expectation, the number of tracebacks (must be 0), of rule violations and of commands that ran out
+of time, with the first reproducers, the time per command and the elapsed time.
 
 Each description goes through ``check``; ``analyze --json`` and ``simulate`` run on the descriptions that
 ``check`` accepted (with either hinge model; simulate with each kind of excitation, sometimes
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import random
+import signal
 import sys
 import tempfile
 import time
@@ -43,10 +45,20 @@ def _simulate_argv(path: str, desc, rng: random.Random) -> list[str]:
     return ["simulate", path, "--excite", excite, "--samples", "201", *extra]
 
 
+class CommandTimeout(BaseException):
+    """A command ran longer than ``--timeout`` (raised in it by SIGALRM)."""
+
+
+def _alarm(signum, frame):
+    raise CommandTimeout("the command ran longer than the --timeout")
+
+
 class Tally:
     """Counts of outcomes per (command, expectation, exit status) and the first reproducers of each failure."""
 
-    def __init__(self, show: int):
+    def __init__(self, show: int, timeout: float):
+        self.timeout = timeout
+        self.timeouts = 0
         self.counts: Counter = Counter()
         self.seconds: Counter = Counter()  # time per command
         self.tracebacks = 0
@@ -57,7 +69,14 @@ class Tally:
     def run(self, argv: list[str], expect: str, name: str, text: str, why: str) -> S.Outcome:
         """Run ``argv``, time it and record its outcome."""
         start = time.perf_counter()
-        outcome = S.run_command(argv)
+        try:
+            signal.setitimer(signal.ITIMER_REAL, self.timeout)
+            try:
+                outcome = S.run_command(argv)
+            finally:
+                signal.setitimer(signal.ITIMER_REAL, 0)
+        except CommandTimeout:  # raised outside the command's own frames (a gc callback, the finally above)
+            outcome = S.Outcome(None, "", "", "CommandTimeout: the command ran longer than the --timeout")
         self.seconds[argv[0]] += time.perf_counter() - start
         self.add(argv[0], expect, outcome, name, argv, text, why)
         return outcome
@@ -65,15 +84,20 @@ class Tally:
     def add(self, command: str, expect: str, outcome: S.Outcome, name: str, argv: list[str], text: str,
             why: str) -> None:
         code = "traceback" if outcome.traceback is not None else outcome.code
-        self.counts[(command, expect, code)] += 1
         problems = S.outcome_problems(outcome, name, expect)
+        if outcome.traceback is not None and "CommandTimeout" in outcome.traceback.strip().splitlines()[-1]:
+            code, problems = "timeout", [f"ran longer than {self.timeout:g} s"]
+            self.timeouts += 1
+        self.counts[(command, expect, code)] += 1
         if not problems:
             return
-        if outcome.traceback is not None:
+        if code == "timeout":
+            pass
+        elif outcome.traceback is not None:
             self.tracebacks += 1
         else:
             self.violations += 1
-        detail = outcome.traceback.strip().splitlines()[-3:] if outcome.traceback else []
+        detail = outcome.traceback.strip().splitlines()[-3:] if outcome.traceback and code != "timeout" else []
         key = f"{argv[0]}: " + (" | ".join(detail[-3:-1] + detail[-1:]) if detail else
                                 f"{why}: {problems[0][:80]}")
         if key not in self.examples and len(self.examples) < self.show:
@@ -111,12 +135,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--fe-fraction", type=float, default=0.01,
                         help="share of the accepted drawn descriptions also run through fem and compare")
     parser.add_argument("--show", type=int, default=5, help="reproducers to print")
+    parser.add_argument("--timeout", type=float, default=120.0, help="seconds one command may take")
     parser.add_argument("--only", choices=["descriptions", "records"], default=None)
     args = parser.parse_args(argv)
     import warnings
 
     warnings.simplefilter("ignore")
-    tally = Tally(args.show)
+    tally = Tally(args.show, args.timeout)
+    signal.signal(signal.SIGALRM, _alarm)
     rng = random.Random(args.seed)
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
@@ -133,13 +159,14 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'command':<10} {'expected':<8} {'exit':>9} {'count':>7}")
     for (command, expect, code), count in sorted(tally.counts.items(), key=lambda kv: tuple(map(str, kv[0]))):
         print(f"{command:<10} {expect:<8} {code!s:>9} {count:>7}")
-    print(f"tracebacks: {tally.tracebacks} (must be 0); other rule violations: {tally.violations}")
+    print(f"tracebacks: {tally.tracebacks} (must be 0); other rule violations: {tally.violations}; "
+          f"commands longer than {args.timeout:g} s: {tally.timeouts}")
     print(f"FE commands on a random {args.fe_fraction:.2%} of the accepted drawn descriptions")
     print("time per command: " + ", ".join(f"{c} {t:.0f} s" for c, t in tally.seconds.most_common()))
     print(f"elapsed: {elapsed:.1f} s")
     for example in tally.examples.values():
         print(example)
-    return 1 if tally.tracebacks or tally.violations else 0
+    return 1 if tally.tracebacks or tally.violations or tally.timeouts else 0
 
 
 if __name__ == "__main__":
