@@ -448,6 +448,8 @@ def test_plots_draw(tmp_path):
     # upper surface: t/2 at the centre, t/2 + r at the ends (in mm)
     assert line.get_ydata()[400] == pytest.approx(0.3) and line.get_ydata()[0] == pytest.approx(2.3)
     ax = compliance(sweep, E=E, b=B).plot(x=[1, 2], xlabel="r (mm)")
-    np.testing.assert_allclose(ax.get_lines()[0].get_ydata(), stiffness(sweep, E=E, b=B) * 1e3)
+    # one unit per quantity across flexdyn (issue 10): a hinge stiffness in N m/rad, as hinge and analyze print it
+    np.testing.assert_allclose(ax.get_lines()[0].get_ydata(), stiffness(sweep, E=E, b=B))
+    assert ax.get_ylabel() == "K (N m/rad)"
     ax.figure.savefig(tmp_path / "k.png")
     plt.close("all")

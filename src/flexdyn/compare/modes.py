@@ -197,27 +197,31 @@ class ModeComparison:
                 "matching": list(self.notes), "mac_threshold": MAC_THRESHOLD, "match_ratio": MATCH_RATIO}
 
     def plot(self, ax=None):
-        """Frequencies of every source, grouped by mode (bars); returns the Axes."""
+        """Frequencies of every source per row: one marker per source, its value beside it; returns the Axes.
+
+        Markers on a log axis, not bars (a bar's length on a log axis means nothing); the legend sits outside.
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
             _, ax = plt.subplots(figsize=(7, 3.6), layout="constrained")
         names = self.columns
-        width = 0.8 / len(names)
-        for j, name in enumerate(names):
-            x = np.arange(self.count) + 1 + (j - (len(names) - 1) / 2) * width
+        step = 0.6 / max(len(names), 1)
+        for j, (name, marker) in enumerate(zip(names, "os^vDP*Xh", strict=False)):
+            x = np.arange(self.count) + 1 + (j - (len(names) - 1) / 2) * step
             f = np.array([self.frequency(name, row) for row in range(self.count)])
-            bars = ax.bar(x, f, width, label=name.replace("_", " "))
-            for bar, value in zip(bars, f, strict=True):
+            ax.plot(x, f, marker, linestyle="none", label=name.replace("_", " "))
+            for xi, value in zip(x, f, strict=True):
                 if np.isfinite(value):
-                    ax.annotate(f"{value:.4g}", (bar.get_x() + bar.get_width() / 2, value), ha="center",
-                                va="bottom", fontsize=6, rotation=90)
+                    ax.annotate(f"{value:.4g}", (xi, value), xytext=(4, 0), textcoords="offset points",
+                                va="center", fontsize=6)
         ax.set_xticks(np.arange(1, self.count + 1))
-        ax.set_xlabel("mode")
+        ax.set_xlabel("row (PRB mode, or a mode of another model without a PRB partner) (1)")
         ax.set_ylabel("natural frequency (Hz)")
         ax.set_yscale("log")
-        ax.legend(fontsize=7)
-        ax.set_title(f"Natural frequencies (differences against {self.reference.replace('_', ' ')})", fontsize=9)
+        ax.set_xlim(0.5, self.count + 0.9)  # room for the values written right of the last markers
+        ax.figure.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="outside right upper", frameon=False)
+        ax.set_title(f"Natural frequencies (reference: {self.reference.replace('_', ' ')})", fontsize=9)
         return ax
 
 

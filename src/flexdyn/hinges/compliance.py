@@ -264,13 +264,13 @@ class Compliance:
 
         if ax is None:
             _, ax = plt.subplots(figsize=(5, 3.5))
-        K = np.ravel(self.stiffness) * 1e3
+        K = np.ravel(self.stiffness)
         if K.size == 1:
             ax.bar([self.model], K, color="0.5")
         else:
             ax.plot(np.arange(K.size) if x is None else np.ravel(x), K, "k-")
             ax.set_xlabel(xlabel)
-        ax.set_ylabel("K (N mm/rad)")
+        ax.set_ylabel("K (N m/rad)")
         ax.set_title(f"{self.profile.type} hinge, {self.model}, {self.modulus}")
         return ax
 

@@ -56,7 +56,7 @@ def lumped_section(previous: Mapping[str, Section]) -> Section:
                    "log_decrement": c.log_decrement, "settling_time": c.settling_time} for c in m.cases],
     }
     summary = (
-        f"each hinge: K = {m.hinge_stiffness['1'] * 1e3:.2f} N mm/rad ({m.hinge_model}); K_eq = 22 K = "
+        f"each hinge: K = {m.hinge_stiffness['1']:.3f} N m/rad ({m.hinge_model}); K_eq = 22 K = "
         f"{m.K_eq:.2f} N m/rad",
         f"omega_n = {m.omega_n:.2f} rad/s, f_n = {m.f_n:.2f} Hz, c_c = {m.c_c:.4f} N m s/rad",
     )
