@@ -63,17 +63,20 @@ def test_real_record_band_800_870_reports_no_mode_at_900_hz(capsys):
 
 # ------------------------------------------------------------------------------------------ 2. one route
 def _beating(seed=0, force=False):
-    """Two close modes that beat: the largest |x| comes many periods after the impact."""
-    return synthetic.free_decay([300.0, 309.0], [0.004, 0.004], [1.0, 0.9], fs=5000.0, duration=1.0, noise=0.01,
-                                pulse_width=4e-4, pre_trigger=0.01, force=force, seed=seed)
+    """Two close modes starting in opposite phase (they cancel at the impact and beat later, as in the pyFRF
+    impacts), 8.5 samples per period: the largest |x| comes about 50 ms (130 samples) after the impact, and no
+    step of the response stands out from the oscillation's."""
+    return synthetic.free_decay([300.0, 309.0], [0.004, 0.004], [1.0, -0.9], fs=2560.0, duration=1.0, noise=0.01,
+                                pulse_width=4e-4, pre_trigger=0.02, force=force, seed=seed)
 
 
 def test_onset_without_force_is_at_the_impact_not_at_the_largest_beat():
-    record = _beating()
-    true_onset = round(record.onset_time * record.fs)
-    prepared = prepare(Record(signal=record.signal, dt=record.dt))
-    # the impact ends at the true onset; the beats reach their largest |x| 1/(9 Hz) / 2 = 56 ms (278 samples) on
-    assert abs(prepared.onset - true_onset) <= 3, (prepared.onset, true_onset)
+    # before: at the largest beat, about 90 samples (10 periods) after the impact, cutting the best of the decay
+    for seed in range(3):
+        record = _beating(seed)
+        true_onset = round(record.onset_time * record.fs)
+        prepared = prepare(Record(signal=record.signal, dt=record.dt))
+        assert abs(prepared.onset - true_onset) <= 3, (prepared.onset, true_onset)
 
 
 def test_array_and_record_routes_give_one_answer(tmp_path):
@@ -98,6 +101,9 @@ def test_array_and_record_routes_give_one_answer(tmp_path):
 def test_real_record_routes_agree_within_their_uncertainty():
     path = shared_data("pyfrf-impacts/measurements_1.npy")
     record = read_record(path)
+    # the onset from the response alone is the impact's, within 3 samples of the force pulse's end (before: the
+    # largest |x|, 182 samples later, where the modes beat in phase)
+    assert abs(prepare(Record(signal=record.signal, dt=record.dt)).onset - prepare(record).onset) <= 3
     with_force = identify(record, band=(700.0, 1000.0))
     response_only = identify(record.signal, dt=record.dt, band=(700.0, 1000.0))
     strong = max(with_force.modes, key=lambda m: m.amplitude)  # the 899.9 Hz mode the issue quotes
@@ -192,9 +198,14 @@ def test_stabilisation_figure_and_csv(tmp_path):
 def test_real_close_pair_near_810_hz_is_stable_and_the_930_hz_term_is_not():
     record = read_record(shared_data("pyfrf-impacts/measurements_1.npy"))
     diagram = stabilisation(record, band=(700.0, 1000.0))
-    assert diagram.stable_near(810.36, 0.001) >= 15
-    assert diagram.stable_near(810.77, 0.001) >= 15
-    assert diagram.stable_near(851.59, 0.001) >= 15
+    assert diagram.stable_near(810.36, 0.0003) >= 15
+    assert diagram.stable_near(851.59, 0.0003) >= 15
+    # the pair: two distinct stable poles within 810.0-811.2 Hz at many orders (measured: 13 of the 30)
+    pair = diagram.stable & (np.abs(diagram.frequency - 810.6) < 0.6)
+    spans = {int(n): diagram.frequency[pair & (diagram.order == n)] for n in diagram.orders}
+    two = [n for n, f in spans.items() if f.size >= 2 and np.ptp(f) > 0.2]
+    assert len(two) >= 8, two
+    # the 930 Hz term NLS reports (zeta 0.015 +- 0.005): no column (measured: stable at no order)
     assert diagram.stable_near(930.3, 0.002) <= 2
 
 

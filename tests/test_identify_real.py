@@ -7,6 +7,10 @@ repeat-to-repeat scatter is reported (and, as usual for real tests, exceeds the 
 
 from __future__ import annotations
 
+import importlib.util
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 from _realdata import shared_data
@@ -95,3 +99,55 @@ def test_absent_shared_data_skips_locally_and_fails_under_ci(monkeypatch, ci, ou
     monkeypatch.setenv("CI", ci)
     with pytest.raises(outcome, match="no-such-data"):
         shared_data("no-such-data")
+
+
+# ------------------------------------------------------------------------------------------ docs/damping.md
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "damping.md"
+
+
+def _bench():
+    """bench/damping_doc_numbers.py as a module (the script that prints the numbers the docs quote)."""
+    path = Path(__file__).resolve().parents[1] / "bench" / "damping_doc_numbers.py"
+    spec = importlib.util.spec_from_file_location("damping_doc_numbers", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _numbers(text: str) -> list[tuple[float, float]]:
+    """Every number in ``text`` with one unit of its last printed digit (the tolerance of a quoted number)."""
+    found = []
+    for token in re.findall(r"\d+\.\d+|\d+", text):
+        decimals = len(token.split(".")[1]) if "." in token else 0
+        found.append((float(token), 10.0**-decimals))
+    return found
+
+
+def _assert_same_numbers(quoted: str, computed: str) -> None:
+    # One unit in the last digit shown: a number on a rounding boundary may print either way on another machine
+    # (BLAS round-off), anything more is drift.
+    a, b = _numbers(quoted), _numbers(computed)
+    assert len(a) == len(b), (quoted, computed)
+    for (x, unit), (y, _) in zip(a, b, strict=True):
+        assert abs(x - y) <= unit * 1.000001, f"docs say {x}, the code prints {y}:\n{quoted}\n---\n{computed}"
+
+
+def test_five_impact_table_in_the_docs_is_what_the_code_prints(results):
+    text = DOCS.read_text()
+    start = text.index("<!-- five-impact table: bench/damping_doc_numbers.py -->")
+    quoted = text[start:text.index("<!-- end of five-impact table -->")].split("\n", 1)[1].strip()
+    computed = _bench().markdown_table(_bench().five_impact_rows(results))
+    assert quoted.splitlines()[:2] == computed.splitlines()[:2]  # the same columns
+    _assert_same_numbers(quoted, computed)
+
+
+def test_estimator_values_quoted_in_the_docs_are_what_the_code_prints(files, results):
+    bench = _bench()
+    values = bench.estimator_values(read_record(files[0]), results[0])
+    text = " ".join(DOCS.read_text().split())
+    names = {"nls": "NLS", "pencil": "pencil", "logdec": "n-period log decrement", "logdec-regression":
+             "peak regression", "hilbert": "Hilbert", "half-power": "half-power", "logdec-paper": "single period"}
+    for method, words in names.items():
+        match = re.search(re.escape(words) + r" (0\.\d+)", text)
+        assert match, f"docs/damping.md no longer quotes {words} on the 851.6 Hz mode"
+        _assert_same_numbers(match.group(1), f"{values[method]:.5f}")

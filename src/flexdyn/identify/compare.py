@@ -11,8 +11,8 @@ Damping ratio ``R = mean(zeta_after) / mean(zeta_before)``:
 - ``bootstrap``: records resampled with replacement within each side (2000 times, seeded), percentile interval.
 
 With a single record on a side the scatter across records is unknown; the per-record uncertainty (CRLB and onset
-parts) is used instead and an assumption says so: such an interval is a lower bound, since real repeat-to-repeat scatter is
-usually far above the CRLB.
+parts) is used instead and an assumption says so: such an interval is a lower bound, since real repeat-to-repeat
+scatter is usually far above the CRLB.
 
 Also: frequency shift (after - before, with interval), 2 % settling time ``ln(50) / sigma`` and peak amplitude
 (the largest |x| after the onset, per unit peak force when every record has a force channel) and their

@@ -659,8 +659,9 @@ def _with_onset_uncertainty(modes, record, options, dt, assumptions, warnings):
     for k in (-q, q):
         try:
             runs.append(_match(modes, _refit(record, *options, k)))
-        except InputError:
-            continue  # e.g. too few samples left, or no mode: that shift gives no estimate
+        except (InputError, np.linalg.LinAlgError):
+            # too few samples left, no mode, or a singular fit (two trial modes met): no estimate at that shift
+            continue
     assumptions.append(
         f"uncertainty: std = sqrt(std_CRLB^2 + std_onset^2); std_onset from the identification run again with the "
         f"onset moved by {q} samples ({q * dt:.3g} s, a quarter period of the highest reported mode) either way "

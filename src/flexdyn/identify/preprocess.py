@@ -2,8 +2,9 @@
 
 Onset. With a force channel the free decay starts when the (last) force pulse has ended: the first sample after
 its peak where ``|F|`` falls below 2 % of the peak. Without one, the excitation is located from the signal: it is
-where the response first rises above 10 % of its largest ``|x|`` (not at the largest ``|x|``, which close modes
-beating in phase can put many periods later); a force pulse makes the response jump (acceleration) or kink, so
+where the response first rises out of the pre-trigger noise (6 robust standard deviations of the first 1 % of the
+record, within 0.1-10 % of the largest ``|x|``; not at the largest ``|x|``, which close modes beating in phase
+can put many periods later); a force pulse makes the response jump (acceleration) or kink, so
 the free decay starts two samples after the last jump (a sample-to-sample step above half the largest and above
 twice any step of the later oscillation) within half a dominant period of the rise; without such a jump, at the
 largest ``|x|`` in that half period. ``onset_shift`` (samples) moves the onset found, for the onset-sensitivity
@@ -118,6 +119,14 @@ def check_force(force: np.ndarray, dt: float, source: str = "force") -> ForceChe
     )
 
 
+def _rise_threshold(x: np.ndarray, peak: float) -> float:
+    """Level above which the response has left its pre-trigger: 6 x the robust noise std of the first samples
+    (median absolute deviation of the first 1 %, 16-256 samples), within 0.1 % .. 10 % of the largest |x|."""
+    head = x[: max(16, min(256, x.size // 100))]
+    noise = 1.4826 * float(np.median(np.abs(head - np.median(head))))
+    return float(np.clip(6.0 * noise, 1e-3 * peak, 0.1 * peak))
+
+
 def find_onset(x: np.ndarray, force_check: ForceCheck | None = None, dt: float | None = None) -> int:
     """Index of the first sample of the free decay (see the module text)."""
     if force_check is not None:
@@ -127,9 +136,9 @@ def find_onset(x: np.ndarray, force_check: ForceCheck | None = None, dt: float |
     peak = int(np.argmax(level))
     if dt is None or x.size < 8:
         return peak
-    # the excitation is where the response first rises out of the pre-trigger (10 % of its largest |x|); the
-    # largest |x| itself can come many periods later, where close modes beat in phase
-    start = int(np.argmax(level > 0.1 * level[peak]))
+    # the excitation is where the response first rises out of the pre-trigger; the largest |x| itself can come
+    # many periods later, where close modes that start in opposite phase beat in phase
+    start = int(np.argmax(level > _rise_threshold(x, level[peak])))
     half_period = int(0.5 / (dominant_frequency(x[start:], dt) * dt)) if x.size - start > 8 else 1
     stop = min(x.size - 1, start + max(half_period, 2))
     steps = np.abs(np.diff(x[start : stop + 1]))
@@ -190,7 +199,7 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_
         warnings.extend(force_check.warnings)
         assumptions.append("onset: end of the force pulse (force below 2 % of its peak)")
     else:
-        assumptions.append("onset: after the response's jump where it first rises above 10 % of its largest |x| "
+        assumptions.append("onset: after the response's jump where it first rises out of the pre-trigger noise "
                            "(no force channel)")
     onset = max(0, find_onset(x, force_check, dt) + int(onset_shift))
     level = np.abs(x - np.median(x))
