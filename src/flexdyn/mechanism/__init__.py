@@ -15,9 +15,9 @@ Examples
 0.01
 """
 
-from .examples import EXAMPLES, example_path, load_example
+from .examples import EXAMPLES, example_path
 from .geometry import mass_properties, section_properties
-from .loader import HINGE_MODELS, MechanismError, from_dict, load, loads, resolve
+from .loader import HINGE_MODELS, MechanismError, from_dict, load, load_example, loads, resolve
 from .model import (
     Actuator,
     Body,

@@ -1,11 +1,13 @@
 """The mechanism descriptions shipped with flexdyn, by name.
 
-Each is a TOML file in ``flexdyn/mechanism/examples/`` whose comments state its design intent.
+Each is a TOML file in ``flexdyn/mechanism/examples/`` whose comments state its design intent. This module
+knows only the names and the paths (it imports nothing of the package but the input error);
+:func:`flexdyn.mechanism.load_example` (in :mod:`~flexdyn.mechanism.loader`) loads one.
 
 >>> EXAMPLES
 ('paper-lumped', 'single-hinge-lever', 'lever-1-3', 'parallelogram', 'bridge-amplifier')
->>> load_example("paper-lumped").lumped.inertia
-0.00183
+>>> example_path("paper-lumped").name
+'paper-lumped.toml'
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 
 from ..errors import InputError
 
-__all__ = ["EXAMPLES", "example_path", "load_example"]
+__all__ = ["EXAMPLES", "example_path"]
 
 #: Names of the shipped examples, simplest first.
 EXAMPLES = ("paper-lumped", "single-hinge-lever", "lever-1-3", "parallelogram", "bridge-amplifier")
@@ -30,10 +32,3 @@ def example_path(name: str) -> Path:
         hint = f" (did you mean {close[0]!r}?)" if close else ""
         raise InputError(f"unknown example {name!r}{hint}; examples are: {', '.join(EXAMPLES)}")
     return _FOLDER / f"{name}.toml"
-
-
-def load_example(name: str, *, hinge_model: str | None = None):
-    """Load the shipped example ``name``; ``Mechanism.source`` is ``"example:NAME"``."""
-    from .loader import load_file
-
-    return load_file(example_path(name), source=f"example:{name}", hinge_model=hinge_model)

@@ -53,11 +53,13 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
+from .. import hinges
 from ..errors import InputError
 from ..materials import PRESETS, Material, material
 from ..outputs import read_text
 from ..units import to_si
 from . import geometry, schema, validation
+from .examples import EXAMPLES, example_path
 from .model import (
     Actuator,
     Body,
@@ -71,7 +73,7 @@ from .model import (
     Sensor,
 )
 
-__all__ = ["HINGE_MODELS", "MechanismError", "from_dict", "load", "load_file", "loads", "resolve"]
+__all__ = ["HINGE_MODELS", "MechanismError", "from_dict", "load", "load_example", "load_file", "loads", "resolve"]
 
 #: Values of the top-level ``hinge_model`` key and of ``load(..., hinge_model=...)``.
 HINGE_MODELS = ("prb", "compliance")
@@ -86,8 +88,6 @@ class MechanismError(InputError):
 
 
 def _hinges_api():
-    from .. import hinges
-
     return hinges.make_profile, hinges.MODELS, hinges.applicable_models
 
 
@@ -100,8 +100,6 @@ def resolve(name_or_path: str | Path) -> Path:
     >>> resolve("lever-1-3").name
     'lever-1-3.toml'
     """
-    from .examples import EXAMPLES, example_path
-
     path = Path(name_or_path)
     if path.is_file():
         return path
@@ -134,8 +132,6 @@ def load(path: str | Path, *, hinge_model: str | None = None) -> Mechanism:
     InputError
         (a :class:`MechanismError`) naming the file, the entry and the rule for every problem found.
     """
-    from .examples import EXAMPLES, example_path
-
     resolved = resolve(path)
     source = str(path)
     if resolved.stem in EXAMPLES and resolved.resolve() == example_path(resolved.stem).resolve():
@@ -147,6 +143,16 @@ def load_file(path: Path, *, source: str, hinge_model: str | None = None) -> Mec
     """Load the file ``path`` (which must exist); ``source`` goes to ``Mechanism.source``."""
     text = read_text(path)
     return loads(text, source=source, hinge_model=hinge_model, where=str(path))
+
+
+def load_example(name: str, *, hinge_model: str | None = None) -> Mechanism:
+    """Load the shipped example ``name`` (see :data:`~flexdyn.mechanism.EXAMPLES`); ``Mechanism.source`` is
+    ``"example:NAME"``.
+
+    >>> load_example("paper-lumped").lumped.inertia
+    0.00183
+    """
+    return load_file(example_path(name), source=f"example:{name}", hinge_model=hinge_model)
 
 
 def loads(text: str, *, source: str = "<string>", hinge_model: str | None = None,
