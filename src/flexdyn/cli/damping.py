@@ -17,7 +17,9 @@ __all__ = ["p_text", "register"]
 
 _HELP = (
     "Identify frequency and damping of the modes in free-decay records (CSV, NPY, UFF 58, WAV).\n\n"
-    "FILE... are records of one state (repeated impacts are summarized: mean, std, confidence interval); "
+    "FILE... are records of one state, each a path or the name of a shipped record (measurements_1 ... "
+    "measurements_5, see flexdyn examples --data); repeated impacts are summarized (mean, std, confidence "
+    "interval); "
     "give --after FILE... for the state after a treatment to compare them (zeta ratio with a confidence "
     "interval).\n\n"
     "Default method: variable-projection least squares of damped sinusoids, CRLB uncertainties."
@@ -157,6 +159,9 @@ def _print_results(label, results, summaries):
 
 
 def _save_figures(folder: Path, results, comparison, band=None):
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only: the identification's plots leave the backend to their caller
     import matplotlib.pyplot as plt
 
     from ..identify import stabilisation
@@ -248,8 +253,13 @@ def register(app: typer.Typer) -> None:
         else:
             if not before_files:
                 raise InputError("give at least one FILE (or --synthetic before)")
-            before_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in before_files]
-            after_records = [read_record(f, channel=channel, fs=fs, quantity=quantity) for f in after_files]
+            from ..data import record_path
+
+            # a FILE is a path, or the name of a shipped record (measurements_1 ...); an existing path wins
+            before_records = [read_record(record_path(f), channel=channel, fs=fs, quantity=quantity)
+                              for f in before_files]
+            after_records = [read_record(record_path(f), channel=channel, fs=fs, quantity=quantity)
+                             for f in after_files]
             _refuse_duplicates(before_records, "")
             _refuse_duplicates(after_records, " (after)")
         options = {"method": method, "band": band_hz, "modes": _parse_modes(modes)}

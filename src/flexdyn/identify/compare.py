@@ -32,7 +32,7 @@ from .results import IdentificationResult, IdentifiedMode
 __all__ = ["TreatmentComparison", "compare_treatments"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class TreatmentComparison:
     """Before/after statistics of one mode; see the module text."""
 
@@ -87,6 +87,16 @@ class TreatmentComparison:
             "confidence": self.confidence,
             "assumptions": list(self.assumptions),
         }
+
+    def __repr__(self) -> str:
+        from ._show import comparison_repr
+
+        return comparison_repr(self)
+
+    def _repr_html_(self) -> str:
+        from ._show import comparison_html
+
+        return comparison_html(self)
 
     def plot(self, quantity: str = "velocity"):
         """The overlaid decays before and after (measured, and the fitted modes as ``quantity``)."""

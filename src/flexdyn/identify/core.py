@@ -44,7 +44,7 @@ from .estimators import (
     spectral_peaks,
     varpro_fit,
 )
-from .estimators.varpro import LONG_RECORD
+from .estimators.varpro import LONG_RECORD, solve_or_lstsq
 from .model import basis
 from .preprocess import prepare
 from .record import Record
@@ -132,7 +132,7 @@ def _linear_amplitudes(y, dt, sigma, omega):
     phi = basis(t, sigma, omega, offset=True)
     if y.size > LONG_RECORD and phi.shape[1] <= 17:
         # normal equations: one matrix product instead of an SVD of a long N x p matrix
-        coefficients = np.linalg.solve(phi.T @ phi, phi.T @ y)
+        coefficients = solve_or_lstsq(phi.T @ phi, phi.T @ y)
     else:
         coefficients, *_ = np.linalg.lstsq(phi, y, rcond=None)
     residual = y - phi @ coefficients
@@ -193,7 +193,7 @@ def _bic_prune(y, dt, sigma, omega, protected):
         gram, b, yy = phi.T @ phi, phi.T @ y, float(y @ y)
 
         def rss_of(columns):
-            return yy - float(b[columns] @ np.linalg.solve(gram[np.ix_(columns, columns)], b[columns]))
+            return yy - float(b[columns] @ solve_or_lstsq(gram[np.ix_(columns, columns)], b[columns]))
 
         rss = rss_of(np.arange(phi.shape[1]))
     else:

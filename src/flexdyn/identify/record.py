@@ -11,7 +11,7 @@ __all__ = ["QUANTITIES", "Record"]
 QUANTITIES = ("acceleration", "velocity", "displacement")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Record:
     """One response channel sampled every ``dt`` seconds from ``t0``, with an optional force channel.
 
@@ -59,3 +59,8 @@ class Record:
     @property
     def name(self) -> str:
         return f"{self.source}[{self.channel}]"
+
+    def __repr__(self) -> str:
+        from ._show import record_repr
+
+        return record_repr(self)

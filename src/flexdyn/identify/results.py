@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import stats
 
+from . import _show
 from ._relations import QUANTITY_ORDER, convert_amplitude, pole_from_modal
 from .model import evaluate
 from .record import Record
@@ -14,7 +15,7 @@ from .record import Record
 __all__ = ["DroppedMode", "IdentificationResult", "IdentifiedMode", "ModeSummary", "summarize"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class IdentifiedMode:
     """One mode of a free decay ``A exp(-sigma t) cos(2 pi f t + phi)``, ``t`` from the result's time origin.
 
@@ -70,6 +71,18 @@ class IdentifiedMode:
         """Time for the envelope to fall to ``fraction`` of its start, s."""
         return float(np.log(1.0 / fraction) / self.decay_rate)
 
+    def __repr__(self) -> str:
+        return _show.mode_repr(self)
+
+    def _repr_html_(self) -> str:
+        return _show.mode_html(self)
+
+    def plot(self, ax=None):
+        """The mode's free decay from its onset to its 2 % settling time, with its envelope; returns the Axes."""
+        from . import plots
+
+        return plots.plot_mode(self, ax=ax)
+
     def to_dict(self) -> dict:
         return {
             "frequency": self.frequency,
@@ -113,7 +126,7 @@ class DroppedMode:
         }
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class IdentificationResult:
     """Modes identified from one record, how, and with what assumptions.
 
@@ -209,14 +222,24 @@ class IdentificationResult:
             "warnings": list(self.warnings),
         }
 
+    def __repr__(self) -> str:
+        return _show.result_repr(self)
+
+    def _repr_html_(self) -> str:
+        return _show.result_html(self)
+
     def plot(self, kind: str = "fit", ax=None):
-        """Figure of the record with the fitted model and residual (``fit``), ``envelope`` or ``spectrum``."""
+        """Figure of the record with the fitted model and residual (``fit``), ``envelope`` or ``spectrum``.
+
+        With a band, the fit figure sets the record band-passed by the filter the identification applied beside
+        the model passed through the same filter (like with like).
+        """
         from . import plots
 
         return plots.plot_result(self, kind=kind, ax=ax)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ModeSummary:
     """One mode across several records (repeated impacts): mean, scatter, confidence interval."""
 
@@ -238,6 +261,18 @@ class ModeSummary:
         if self.records < 2 or not self.damping_ratio_crlb > 0:
             return float("nan")
         return float(self.damping_ratio_std / np.sqrt(self.records) / self.damping_ratio_crlb)
+
+    def __repr__(self) -> str:
+        return _show.summary_repr(self)
+
+    def _repr_html_(self) -> str:
+        return _show.summary_html(self)
+
+    def plot(self, ax=None):
+        """The damping ratio of each record, their mean and its confidence interval; returns the Axes."""
+        from . import plots
+
+        return plots.plot_summary(self, ax=ax)
 
     def to_dict(self) -> dict:
         return {

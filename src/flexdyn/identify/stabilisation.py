@@ -31,7 +31,7 @@ from .record import Record
 __all__ = ["StabilisationResult", "stabilisation"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class StabilisationResult:
     """Poles at each model order (flattened: one entry per pole) and whether each is stable.
 
@@ -79,6 +79,16 @@ class StabilisationResult:
         """How many orders hold a stable pole within ``tolerance`` (relative) of ``frequency``."""
         near = self.stable & (np.abs(self.frequency - frequency) <= tolerance * frequency)
         return int(np.unique(self.order[near]).size)
+
+    def __repr__(self) -> str:
+        from ._show import stabilisation_repr
+
+        return stabilisation_repr(self)
+
+    def _repr_html_(self) -> str:
+        from ._show import stabilisation_html
+
+        return stabilisation_html(self)
 
     def plot(self, modes=(), ax=None):
         """The diagram (see :func:`~.plots.plot_stabilisation`); ``modes``: the reported modes to mark."""

@@ -56,7 +56,7 @@ class TrueMode:
     phase: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class SyntheticRecord(Record):
     """A :class:`Record` that also knows its truth (modes at the onset, noise std)."""
 
@@ -235,7 +235,7 @@ def paper_record(
     return free_decay(frequency, damping, amplitude, fs=fs, duration=duration, noise=noise, seed=seed, **options)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class EstimatorComparison:
     """Several estimators on the same record, against its truth when known."""
 
@@ -270,7 +270,18 @@ class EstimatorComparison:
             })
         return rows
 
+    def __repr__(self) -> str:
+        from ._show import estimators_repr
+
+        return estimators_repr(self)
+
+    def _repr_html_(self) -> str:
+        from ._show import estimators_html
+
+        return estimators_html(self)
+
     def plot(self, ax=None):
+        """Damping ratio per estimator with its 1-sigma bar, and the truth when known; returns the Figure."""
         from .plots import plot_estimator_comparison
 
         return plot_estimator_comparison(self, ax=ax)

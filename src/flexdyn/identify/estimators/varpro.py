@@ -15,7 +15,7 @@ from scipy.optimize import least_squares
 
 from ..model import basis
 
-__all__ = ["VarProResult", "varpro_fit"]
+__all__ = ["LONG_RECORD", "VarProResult", "solve_or_lstsq", "varpro_fit"]
 
 
 @dataclass(frozen=True)
@@ -96,6 +96,18 @@ class _Problem:
         return -(d - self.q @ (self.q.T @ d))
 
 
+def solve_or_lstsq(matrix, rhs):
+    """``matrix^-1 rhs``, or the least-norm solution when the matrix is singular (two trial modes coincide, or a
+    trial frequency at 0 leaves a column of zeros): the residual stays defined and the fit goes on."""
+    try:
+        solution = np.linalg.solve(matrix, rhs)
+    except np.linalg.LinAlgError:
+        solution = None
+    if solution is None or not np.all(np.isfinite(solution)):
+        solution = np.linalg.lstsq(matrix, rhs, rcond=None)[0]
+    return solution
+
+
 class _FastProblem:
     """The same projection through the normal equations (a p x p Gram matrix instead of a QR of N x p).
 
@@ -116,7 +128,7 @@ class _FastProblem:
         if self.offset:
             phi[:, -1] = 1.0
         gram = phi.T @ phi
-        coefficients = np.linalg.solve(gram, phi.T @ self.x)
+        coefficients = solve_or_lstsq(gram, phi.T @ self.x)
         residual = self.x - phi @ coefficients
         self._last = (phi, gram, coefficients)
         if not jacobian:
@@ -132,7 +144,7 @@ class _FastProblem:
             cos_col, sin_col = phi[:, 2 * k], phi[:, 2 * k + 1]
             d[:, 2 * k] = -self.t * (a * cos_col + b * sin_col)
             d[:, 2 * k + 1] = self.t * (-a * sin_col + b * cos_col)
-        return -(d - phi @ np.linalg.solve(gram, phi.T @ d))
+        return -(d - phi @ solve_or_lstsq(gram, phi.T @ d))
 
 
 def _levenberg_marquardt(problem, theta, lower, upper, max_iterations=20, tolerance=1e-6):
@@ -144,7 +156,7 @@ def _levenberg_marquardt(problem, theta, lower, upper, max_iterations=20, tolera
     for iterations in range(1, max_iterations + 1):
         a = jac.T @ jac
         g = jac.T @ residual
-        step = np.linalg.solve(a + lam * np.diag(np.diag(a)), -g)
+        step = solve_or_lstsq(a + lam * np.diag(np.diag(a)), -g)
         trial = np.clip(theta + step, lower, upper)
         # the Jacobian is only needed if the step is accepted and another one follows
         r_new, _, c_new = problem.evaluate(trial, jacobian=False)
