@@ -38,7 +38,7 @@ import scipy.sparse as sp
 
 from ..errors import InputError
 from ..materials import Material
-from .mesh import FEMesh
+from .mesh import FEMesh, extrude
 
 __all__ = ["IDEALIZATIONS", "FEModel", "build", "elastic_constants"]
 
@@ -265,7 +265,7 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
     mech : Mechanism
         The description the mesh was made from (material, plate thickness, sensors, point masses).
     fmesh : FEMesh
-        From :func:`flexdyn.fem.mesh` (2D) or :func:`flexdyn.fem.solid.extrude` (3D).
+        From :func:`flexdyn.fem.mesh` (2D) or :func:`flexdyn.fem.mesh.extrude` (3D).
     idealization : {"plane-stress", "plane-strain", "3d"}
         "3d" needs a 3D mesh; a 2D mesh is extruded to the plate thickness first.
     progress : callable, optional
@@ -277,8 +277,6 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
     if idealization not in IDEALIZATIONS:
         raise InputError(f"idealization '{idealization}': must be one of {', '.join(IDEALIZATIONS)}")
     if idealization == "3d" and fmesh.dim == 2:
-        from .solid import extrude
-
         fmesh = extrude(fmesh, mech.thickness, progress=progress)
     if idealization != "3d" and fmesh.dim == 3:
         raise InputError(f"idealization '{idealization}' needs a 2D mesh, got a 3D one")

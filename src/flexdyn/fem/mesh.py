@@ -18,18 +18,24 @@ Examples
 
 from __future__ import annotations
 
+import bisect
+import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
 
 from ..errors import InputError
 from ..mechanism.model import Mechanism
 from . import geometry as geo
+from .plots import plot_mesh
+from .solid import extrude_geometry, generate
 
-__all__ = ["FEMesh", "mesh"]
+__all__ = ["FEMesh", "extrude", "mesh"]
 
 _GMSH_LOCK = threading.Lock()  # gmsh is one global session per process
 
@@ -91,8 +97,6 @@ class FEMesh:
 
     def plot(self, ax=None):
         """Draw the mesh (element edges through the midside nodes, regions coloured); returns the Axes."""
-        from .plots import plot_mesh
-
         return plot_mesh(self, ax=ax)
 
 
@@ -139,7 +143,7 @@ def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | No
     if not body_size > 0:
         raise InputError(f"body element size = {body_size} m, must be > 0")
     report = progress or (lambda stage, fraction: None)
-    import gmsh
+    import gmsh  # gmsh (a large C++ library) only when a mesh is made: `import flexdyn.fem` does not load it
 
     with _GMSH_LOCK:
         gmsh.initialize(interruptible=False)
@@ -149,13 +153,10 @@ def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | No
             report("geometry", None)
             built = _build(gmsh, mech, zones, with_points=dim == 2)
             if dim == 3:
-                from .solid import extrude_geometry
-
                 built = extrude_geometry(gmsh, mech, built)
             report("mesh", 0.0)
             gmsh.option.setNumber("Mesh.ElementOrder", 2)
             gmsh.option.setNumber("Mesh.SecondOrderLinear", 0)
-            from .solid import generate
 
             def set_sizes(scale: float) -> None:
                 _size_field(gmsh, zones, elements_across_neck / scale, body_size * scale, grading)
@@ -179,6 +180,17 @@ def mesh(mech: Mechanism, elements_across_neck: float = 4, body_size: float | No
                   result["region_names"],
                   result["clamped"], result["points"], result["sections"], float(elements_across_neck),
                   body_size, mech, assumptions, {"grading": grading})
+
+
+def extrude(fmesh: FEMesh, thickness: float | None = None,
+            progress: Callable[[str, float | None], None] | None = None) -> FEMesh:
+    """The 3D (tetra10) mesh of the mechanism of a 2D mesh, with the same mesh controls."""
+    if fmesh.mechanism is None:
+        raise InputError("3D extrusion: the mesh does not carry its mechanism")
+    if thickness is not None and abs(thickness - fmesh.mechanism.thickness) > 1e-12:
+        raise InputError("3D extrusion: the thickness is the mechanism's plate thickness")
+    return mesh(fmesh.mechanism, elements_across_neck=fmesh.elements_across_neck, body_size=fmesh.body_size,
+                grading=fmesh.details.get("grading", 0.25), progress=progress, dim=3)
 
 
 def _mass_points(mech: Mechanism) -> dict[str, np.ndarray]:
@@ -291,9 +303,6 @@ def _size_field(gmsh, zones, n_across, body_size, grading) -> None:
     for name in ("Mesh.MeshSizeExtendFromBoundary", "Mesh.MeshSizeFromPoints", "Mesh.MeshSizeFromCurvature"):
         gmsh.option.setNumber(name, 0)
     gmsh.option.setNumber("Mesh.MeshSizeMax", body_size)
-    import bisect
-    import math
-
     # plain Python floats and lists: gmsh calls this for every candidate point, numpy scalars would dominate
     tables = [(float(z.at[0]), float(z.at[1]), math.cos(z.axis), math.sin(z.axis), z.length / 2, z.height / 2,
                z.x.tolist(), (z.h / n_across).tolist(), float(z.h.min()) / n_across) for z in zones]
@@ -382,9 +391,6 @@ def _extract(gmsh, mech, zones, built, dim: int = 2) -> dict:
 
 def _check_connected(mech, cells, region, region_names, clamped, n_nodes) -> None:
     """Every element must be tied to the clamp through the mesh, or the stiffness is singular."""
-    import scipy.sparse as sp
-    from scipy.sparse.csgraph import connected_components
-
     e = np.repeat(np.arange(len(cells)), cells.shape[1])
     incidence = sp.coo_matrix((np.ones(e.size), (e, cells.ravel())), shape=(len(cells), n_nodes)).tocsr()
     graph = incidence.T @ incidence

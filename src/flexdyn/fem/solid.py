@@ -1,35 +1,28 @@
-"""3D idealisation: the part extruded to the plate thickness, meshed with quadratic tetrahedra.
+"""The gmsh steps under :func:`flexdyn.fem.mesh`: the 3D extrusion of the part, meshing with retries, failures named.
 
 A 2D model cannot show out-of-plane or torsion modes and has to choose between plane stress and plane strain;
 the extruded solid needs neither choice. The same size field is used as in 2D and applied isotropically, so the
-neck is resolved through the width as well (the DOF count grows accordingly).
+neck is resolved through the width as well (the DOF count grows accordingly). The 3D mesh of a mechanism is
+``mesh(mech, dim=3)``, or :func:`flexdyn.fem.mesh.extrude` of a 2D mesh.
+
+This module works on the gmsh session it is handed and knows nothing of :class:`~flexdyn.fem.mesh.FEMesh`:
+:mod:`flexdyn.fem.mesh` imports it, never the other way round.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
 from collections.abc import Callable
 
 import numpy as np
 
 from ..errors import InputError
-from .mesh import FEMesh, mesh
+from .geometry import local_coordinates
 
-__all__ = ["RETRIES_2D", "RETRIES_3D", "extrude", "extrude_geometry", "failure_feature", "generate",
-           "quiet_stdout"]
-
-
-def extrude(fmesh: FEMesh, thickness: float | None = None,
-            progress: Callable[[str, float | None], None] | None = None) -> FEMesh:
-    """The 3D (tetra10) mesh of the mechanism of a 2D mesh, with the same mesh controls."""
-    if fmesh.mechanism is None:
-        raise InputError("3D extrusion: the mesh does not carry its mechanism")
-    if thickness is not None and abs(thickness - fmesh.mechanism.thickness) > 1e-12:
-        raise InputError("3D extrusion: the thickness is the mechanism's plate thickness")
-    return mesh(fmesh.mechanism, elements_across_neck=fmesh.elements_across_neck, body_size=fmesh.body_size,
-                grading=fmesh.details.get("grading", 0.25), progress=progress, dim=3)
+__all__ = ["RETRIES_2D", "RETRIES_3D", "extrude_geometry", "failure_feature", "generate", "quiet_stdout"]
 
 
 def extrude_geometry(gmsh, mech, built: dict) -> dict:
@@ -176,8 +169,6 @@ def _mesh_defect(gmsh, dim: int) -> str | None:
 
 def failure_feature(gmsh, mech, zones, built: dict, message: str) -> str:
     """"near hinge 'H1' (at (3, 40) mm)": the hinge, body or point nearest to the entity named in a gmsh error."""
-    import re
-
     found = re.search(r"(point|curve|surface|volume)\s+(\d+)", message, flags=re.IGNORECASE)
     if found is None:
         return "(gmsh named no entity)"
@@ -208,14 +199,12 @@ def failure_feature(gmsh, mech, zones, built: dict, message: str) -> str:
 
 
 def geo_local(zone, xy) -> np.ndarray:
-    from .geometry import local_coordinates
-
     return local_coordinates(zone, np.asarray(xy, dtype=float))[0]
 
 
 def _polygon_distance(outline: np.ndarray, p: np.ndarray) -> float:
     """Distance from p to a polygon (0 inside)."""
-    from matplotlib.path import Path
+    from matplotlib.path import Path  # matplotlib only when a mesh has failed: not imported by `flexdyn.fem`
 
     if Path(outline).contains_point(p):
         return 0.0
