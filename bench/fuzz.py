@@ -9,7 +9,7 @@ command and expectation, the number of tracebacks (must be 0), of rule violation
 of time, with the first reproducers, the time per command and the elapsed time.
 
 Each description goes through ``check``; ``analyze --json`` and ``simulate`` run on the descriptions that
-``check`` accepted (with either hinge model; simulate with each kind of excitation, sometimes
+``check`` accepted (with either hinge model; simulate with each kind of excitation, 1 in 8
 ``--nonlinear``); the FE commands (``fem --modes 1 --elements-across-neck 1``, ``compare`` on the same coarse
 mesh) run on a random sample of the accepted drawn descriptions: ``--fe-fraction`` of them (default 0.01,
 1 in 100). Each record goes through ``damping``.
@@ -41,7 +41,7 @@ def _simulate_argv(path: str, desc, rng: random.Random) -> list[str]:
     force, motion = ("1 mN m", "1 mrad") if desc.lumped else ("1 mN", "1 um")
     excite = rng.choice([f"pulse:{port}:{force}:1 ms", f"step:{port}:{force}", f"harmonic:{port}:{force}:50 Hz",
                          f"initial-displacement:{port}:{motion}", f"initial-velocity:{port}:{motion}/s"])
-    extra = rng.choice([[], [], ["--hinge-model", "compliance"], ["--nonlinear", "--duration", "5 ms"]])
+    extra = rng.choice([[]] * 5 + [["--hinge-model", "compliance"]] * 2 + [["--nonlinear", "--duration", "5 ms"]])
     return ["simulate", path, "--excite", excite, "--samples", "201", *extra]
 
 

@@ -288,7 +288,6 @@ def _layout(draw):
     heights = [h + draw(st.sampled_from([0.0, draw(st.floats(0.1, 20.0)) * mm])) for h in heights]
     widths = [max(draw(st.floats(2.0, 40.0)) * mm, 0.5 * h) for h in heights]
     ground_width = widths[0]
-    x_start = {0: (0.0, -ground_width)}  # body -> (x of its +x edge, x of its -x edge) in the local frame
     bodies = [{"x0": -ground_width, "width": ground_width, "height": heights[0]}]
     bodies += [None] * n
     hinges = [None] * n
@@ -305,7 +304,6 @@ def _layout(draw):
             bodies[b] = {"x0": x0, "width": widths[b], "height": heights[b]}
             hinges[i] = (profile, length, h, centre, a, b)
             edge = near + side * widths[b]
-    del x_start
     for body in bodies:
         body["outline"] = _body_outline(draw, body["x0"], body["width"], body["height"])
     return bodies, hinges
@@ -416,13 +414,12 @@ def _drawn_document(draw) -> tuple[dict, dict]:
         doc["damping"] = damping
     doc["body"] = body_entries
     doc["hinge"] = hinge_entries
-    ports, extras = _attachments(draw, bodies, body_names, coords, phi)
+    extras = _attachments(draw, bodies, body_names, coords, phi)
     doc.update(extras)
     facts = {"phi": phi, "scale": scale, "unit": unit, "bodies": bodies, "hinges": hinges,
              "ports": tuple(p["name"] for p in doc.get("port", [])),
              "drawn": not lumped_bodies and not any("stiffness" in h and "profile" not in h for h in hinge_entries),
              "coords": coords}
-    del ports
     return doc, facts
 
 
@@ -503,7 +500,7 @@ def _attachments(draw, bodies, body_names, coords, phi):
         masses.append(entry)
     if masses:
         extras["point_mass"] = masses
-    return ports, extras
+    return extras
 
 
 @st.composite
@@ -533,15 +530,12 @@ def _lumped_document(draw) -> tuple[dict, dict]:
 @st.composite
 def valid_descriptions(draw, drawn_only: bool = False) -> Description:
     """A description the generator builds to be valid (``drawn_only``: every body drawn, FE-ready)."""
-    if not drawn_only and draw(st.integers(0, 5)) == 0:
+    if drawn_only:
+        doc, facts = draw(_drawn_document().filter(lambda df: df[1]["drawn"]))
+    elif draw(st.sampled_from(range(6))) == 5:
         doc, facts = draw(_lumped_document())
     else:
         doc, facts = draw(_drawn_document())
-        if drawn_only and not facts["drawn"]:
-            for body in doc["body"]:
-                for key in ("mass", "inertia", "centroid"):
-                    body.pop(key, None)
-            doc, facts = draw(_drawn_document().filter(lambda df: df[1]["drawn"]))
     return Description(to_toml(doc), "valid", "built valid", facts["ports"], facts["drawn"],
                        facts.get("lumped", False))
 
