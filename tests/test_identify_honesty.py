@@ -187,7 +187,7 @@ def test_stabilisation_figure_and_csv(tmp_path):
     diagram = stabilisation(record, band=(20.0, 250.0), max_modes=10)
     fig = diagram.plot(modes=result.modes)
     ax = fig.axes[0]
-    assert "[Hz]" in ax.get_xlabel() and "order" in ax.get_ylabel()
+    assert "(Hz)" in ax.get_xlabel() and "order" in ax.get_ylabel()
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any("band" in label for label in labels) and "reported mode" in labels and "stable pole" in labels
     rows = list(csv.DictReader(diagram.to_csv(tmp_path / "poles.csv").open()))

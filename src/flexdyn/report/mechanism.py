@@ -259,8 +259,19 @@ def _identification_section(doc: HtmlDocument, comparison) -> None:
         if getattr(result, "record", None) is not None:
             section.figure(figures.identification_figure(result), f"identification-{i + 1}",
                            f"Record {i + 1} and the free decay identified from it ({result.method}), residual.")
+            _stabilisation_figure(section, result, i + 1)
         section.items(list(getattr(result, "assumptions", ())) + list(getattr(result, "warnings", ())),
                       f"Assumptions and warnings, record {i + 1}")
+
+
+def _stabilisation_figure(section: Section, result, number: int) -> None:
+    """The stabilisation diagram of an identified record beside its fit: are the reported modes stable columns?"""
+    from ..identify import stabilisation
+
+    diagram = stabilisation(result.record, band=getattr(result, "band", None))
+    section.figure(diagram.plot(modes=result.modes), f"stabilisation-{number}",
+                   f"Stabilisation diagram of record {number}: matrix-pencil poles at model orders "
+                   f"{diagram.orders[0]}-{diagram.orders[-1]}, the reported modes dashed ({diagram.criteria}).")
 
 
 def _assumptions_section(doc: HtmlDocument, comparison) -> None:
