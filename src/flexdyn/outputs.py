@@ -69,6 +69,7 @@ from typing import Any
 
 import numpy as np
 
+from ._version import __version__
 from .errors import InputError
 
 try:
@@ -373,8 +374,6 @@ def _new_work_folder(target: Path, shown: str) -> Path:
 
 def _publish(work: Path, target: Path, shown: str) -> None:
     """Write the marker, then swap ``work/new`` in as ``target`` with two renames (the old one to ``work/old``)."""
-    from . import __version__
-
     new, old = work / "new", work / "old"
     files = [name for name in _files(new) if name != MARKER]
     (new / MARKER).write_text(json.dumps({"written_by": f"flexdyn {__version__}", "files": files}, indent=1),

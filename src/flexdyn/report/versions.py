@@ -14,6 +14,8 @@ from __future__ import annotations
 import importlib.metadata
 import platform
 
+from .._version import __version__
+
 __all__ = ["DEPENDENCIES", "versions"]
 
 DEPENDENCIES = ("numpy", "scipy", "matplotlib", "pint", "pydantic", "typer", "rich", "gmsh", "scikit-fem",
@@ -22,8 +24,6 @@ DEPENDENCIES = ("numpy", "scipy", "matplotlib", "pint", "pydantic", "typer", "ri
 
 def versions() -> dict[str, str]:
     """Installed versions of flexdyn and :data:`DEPENDENCIES`, plus Python and the platform."""
-    from .. import __version__
-
     found = {"flexdyn": __version__}
     for name in DEPENDENCIES:
         try:
