@@ -60,6 +60,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
+            # a name in a script the figure font lacks is drawn as boxes; matplotlib's warning per glyph says no more
+            warnings.filterwarnings("ignore", message=r"Glyph \d+ .*missing from", category=UserWarning)
             # Standalone mode: typer reports bad options itself (usage message, status 2) and ends in SystemExit.
             app(args=argv, prog_name="flexdyn")
     except InputError as error:
