@@ -265,3 +265,24 @@ def test_uniform_sampling_with_time_printed_to_microseconds_is_accepted(tmp_path
     path.write_text("time [s],acc\n" + "\n".join(f"{a:.9f},{b:.7f}" for a, b in zip(jitter, x, strict=True)) + "\n")
     message = _error(capsys, [str(path)])
     assert "non-uniform sampling" in message
+
+
+def test_shipped_record_names_work_and_a_path_wins(tmp_path, capsys, monkeypatch):
+    """``flexdyn damping measurements_1`` reads the shipped record; a file of that name in the working folder
+    is taken instead (an existing path wins); a slip is one message naming it and the closest name."""
+    import json
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["damping", "measurements_1", "--band", "840:870", "--modes", "1", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    record = data["records"][0]
+    assert record["source"].startswith("measurements_1.npy")
+    # the well separated mode of impact 1 (docs/damping.md: 851.59 Hz, zeta 0.00116)
+    assert record["modes"][0]["frequency"] == pytest.approx(851.6, abs=0.5)
+    t, x = _decay()
+    np.save(tmp_path / "measurements_1.npy", np.vstack([t, x]))
+    assert main(["damping", "measurements_1.npy", "--json"]) == 0
+    mine = json.loads(capsys.readouterr().out)["records"][0]
+    assert mine["modes"][0]["frequency"] == pytest.approx(F, rel=0.01)
+    message = _error(capsys, ["measurement_1"])
+    assert "did you mean the shipped record 'measurements_1'" in message
