@@ -179,8 +179,8 @@ def module_graph(imports: list[Import], skip=frozenset()) -> dict[str, set[str]]
     for imp in imports:
         if (imp.source, imp.target) in skip:
             continue
-        mine = set(_ancestors(imp.source)) | {imp.source}
-        graph[imp.source] |= {m for m in [*_ancestors(imp.target), imp.target] if m not in mine}
+        passed = {m for m in _ancestors(imp.target) if m not in _ancestors(imp.source)}  # already running
+        graph[imp.source] |= (passed | {imp.target}) - {imp.source}
     return graph
 
 
@@ -269,7 +269,8 @@ def test_the_reader_sees_function_level_imports_and_resolves_relative_ones(tmp_p
     """A cycle hidden by a function-level import, through a relative import and a package __init__, is found."""
     pkg = tmp_path / "pkg"
     (pkg / "sub").mkdir(parents=True)
-    (pkg / "__init__.py").write_text("")
+    (pkg / "__init__.py").write_text("VERSION = 1\nfrom .d import X\n")
+    (pkg / "d.py").write_text("X = 1\n\ndef v():\n    from . import VERSION\n    return VERSION\n")
     (pkg / "sub" / "__init__.py").write_text("from .a import f\n")
     (pkg / "sub" / "a.py").write_text("from ..b import g\n\ndef f():\n    return g()\n")
     (pkg / "b.py").write_text("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from . import c\n"
@@ -278,11 +279,13 @@ def test_the_reader_sees_function_level_imports_and_resolves_relative_ones(tmp_p
     found = all_imports(tmp_path, "pkg")
     assert {(i.source, i.target, i.in_function) for i in found} == {
         ("pkg.sub", "pkg.sub.a", False), ("pkg.sub.a", "pkg.b", False), ("pkg.b", "pkg.sub.a", True),
-        ("pkg.c", "pkg.b", False)}
-    assert cycles(module_graph(found)) == [["pkg.b", "pkg.sub", "pkg.sub.a"]]
-    assert cycles(unit_graph(module_graph(found))) == [["b", "sub"]]
-    rules = {"b": (), "c": ("b",), "sub": ("b",), "pkg": ()}
-    assert [line.split(" (")[0] for line in against_direction(found, rules)] == ["pkg.b:5 imports pkg.sub.a"]
+        ("pkg.c", "pkg.b", False), ("pkg", "pkg.d", False), ("pkg.d", "pkg", True)}
+    assert cycles(module_graph(found)) == [["pkg", "pkg.d"], ["pkg.b", "pkg.sub", "pkg.sub.a"]]
+    assert cycles(unit_graph(module_graph(found))) == [["b", "sub"], ["d", "pkg"]]
+    rules = {"b": (), "c": ("b",), "d": (), "sub": ("b",), "pkg": ("c", "d", "sub")}
+    assert [line.split(" (")[0] for line in against_direction(found, rules)] == [
+        "pkg.b:5 imports pkg.sub.a", "pkg.d:4 imports pkg"]
+    assert cycles(module_graph(found, skip={("pkg.b", "pkg.sub.a"), ("pkg.d", "pkg")})) == []
 
 
 def test_every_unit_has_a_place_in_the_direction(imports):
