@@ -40,11 +40,11 @@ The layers, from the bottom up (each imports only those before it; the rule is t
 from __future__ import annotations
 
 import importlib
-from typing import TYPE_CHECKING, Any
 
 from ._version import __version__
 from .errors import InputError
 
+TYPE_CHECKING = False  # typing.TYPE_CHECKING without importing typing (type checkers read the name as True)
 if TYPE_CHECKING:  # for type checkers and editors; at run time __getattr__ imports these on first use
     from . import compare, data, fem, hinges, identify, mechanism, paper, prb, report
     from .mechanism import EXAMPLES, load, load_example
@@ -86,7 +86,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
+def __getattr__(name: str) -> object:
     """Import a subpackage or an entry point on first use (PEP 562); cached in the module afterwards."""
     if name in _SUBPACKAGES:
         value = importlib.import_module(f"{__name__}.{name}")
