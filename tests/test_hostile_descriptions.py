@@ -218,3 +218,11 @@ def test_a_mems_device_drawn_in_um_is_the_mm_part_scaled(tmp_path, capsys):
         f[unit] = (prb, fem)
     assert f["um"][0] == pytest.approx(1e3 * f["mm"][0], rel=1e-9)
     assert f["um"][1] == pytest.approx(1e3 * f["mm"][1], rel=1e-3)
+
+
+def test_measured_records_by_shipped_name_or_path(capsys):
+    """`compare --measured` takes a shipped record's name as `damping` does; a slip gets the closest name."""
+    assert main(["compare", "single-hinge-lever", "--no-fem", "--measured", "measurements_1", "--json"]) == 0
+    capsys.readouterr()
+    refused(capsys, ["compare", "single-hinge-lever", "--no-fem", "--measured", "measurments_1"],
+            "--measured measurments_1", "did you mean the shipped record 'measurements_1'")

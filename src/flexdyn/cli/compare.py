@@ -10,6 +10,7 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
+from ..data import record_path
 from ..errors import InputError
 from ._common import console, load_mechanism, print_json
 from .fem import check_elements_across_neck, check_out_folder, progress_console
@@ -61,10 +62,16 @@ def run_comparison(file: str, measured: list[str] | None, *, zeta: list[float] |
     # checked here: a bad value reaching the FE mesh would only mark FE "not run" and exit 0
     check_elements_across_neck(elements_across_neck)
     mech = load_mechanism(file)
-    for path in measured or ():
-        if not Path(path).is_file():
-            raise InputError(f"--measured {path}: " + ("is a folder, not a file" if Path(path).is_dir()
-                                                       else "no such file"))
+    resolved = []
+    for name in measured or ():
+        try:
+            path = record_path(name)  # an existing path, or the name of a shipped record (flexdyn examples --data)
+        except InputError as error:
+            raise InputError(f"--measured {error}") from None
+        if not path.is_file():
+            raise InputError(f"--measured {name}: is a folder, not a file")
+        resolved.append(str(path))
+    measured = resolved
     options = {} if elements_across_neck is None else {"elements_across_neck": elements_across_neck}
     return compare_mechanism(
         mech, [str(p) for p in measured or ()], fem=fem, fem_3d=fem_3d, fem_options=options,

@@ -609,35 +609,16 @@ def period_error_figure(dynamics, fig=None, prefixes=None):
     return fig
 
 
-def identification_figure(result, fig=None, title: str | None = None):
-    """A record with the free decay identified from it (top) and the residual (bottom).
+def identification_figure(result, title: str | None = None):
+    """A record with the free decay identified from it (top) and the residual (bottom): the result's own fit
+    figure (``result.plot("fit")``), titled with the modes.
 
-    ``result`` is an identification result of :mod:`flexdyn.identify` (with its ``record``). The model is the
-    sum of the reported modes, so it is set beside the record over the samples the fit used; where the
-    identification filtered the record to a band, the residual holds the out-of-band content as well.
+    ``result`` is an identification result of :mod:`flexdyn.identify` (with its ``record``). The model is the sum of
+    the reported modes over the samples the fit used; where the identification filtered the record to a band, the
+    record and the model are both shown through that filter (like with like), so the residual is the in-band misfit.
     """
-    record = result.record
-    if fig is None:
-        fig = plt.figure(figsize=(7.5, 4.6), layout="constrained")
-    top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(3, 1))
-    t = record.time
-    fitted = result.model(t)
-    unit = record.unit or "record units"
-    # rasterized: a record has thousands of samples, which as SVG paths are slow to write and to draw
-    top.plot(t, record.signal, lw=0.5, color="0.55", label=f"record ({record.name})", rasterized=True)
-    top.plot(t, fitted + result.offset, lw=0.8, color="tab:red",
-             label=f"identified ({result.method}, {len(result.modes)} modes)", rasterized=True)
-    fitted_part = np.isfinite(fitted)
-    bottom.plot(t[fitted_part], (record.signal - result.offset - fitted)[fitted_part], lw=0.4, color="tab:green",
-                rasterized=True)
-    top.set_ylabel(f"{record.quantity} ({unit})")
-    bottom.set_ylabel(f"residual ({unit})")
-    bottom.set_xlabel("time (s)")
-    for ax in (top, bottom):
-        ax.grid(alpha=0.3)
-    handles, labels = top.get_legend_handles_labels()
-    fig.legend(handles, labels, fontsize=7, loc="outside lower center", ncols=2, frameon=False)
+    fig = result.plot("fit")
     modes = ", ".join(f"{_hz(m.frequency)} Hz, zeta {m.damping_ratio:.4g} ± {m.damping_ratio_std:.1g}"
                       for m in result.modes[:3])
-    top.set_title(title or f"Identified: {modes}", fontsize=9)
+    fig.axes[0].set_title(title or f"Identified: {modes}", fontsize=9)
     return fig
