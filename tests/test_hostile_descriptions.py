@@ -220,9 +220,20 @@ def test_a_mems_device_drawn_in_um_is_the_mm_part_scaled(tmp_path, capsys):
     assert f["um"][1] == pytest.approx(1e3 * f["mm"][1], rel=1e-3)
 
 
-def test_measured_records_by_shipped_name_or_path(capsys):
+def test_measured_records_by_shipped_name_or_path(capsys, monkeypatch):
     """`compare --measured` takes a shipped record's name as `damping` does; a slip gets the closest name."""
-    assert main(["compare", "single-hinge-lever", "--no-fem", "--measured", "measurements_1", "--json"]) == 0
+    import flexdyn.compare.study as study
+    from flexdyn.data import record_path
+
+    seen = []
+
+    def stop(mech, measured, **options):  # the comparison itself is tested elsewhere: only what it was given here
+        seen.extend(measured)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(study, "compare_mechanism", stop)
+    assert main(["compare", "single-hinge-lever", "--no-fem", "--measured", "measurements_1"]) == 130
+    assert seen == [str(record_path("measurements_1"))]
     capsys.readouterr()
     refused(capsys, ["compare", "single-hinge-lever", "--no-fem", "--measured", "measurments_1"],
             "--measured measurments_1", "did you mean the shipped record 'measurements_1'")
