@@ -8,10 +8,9 @@ fails under ``CI=true`` (the CI run always has the shared data, and a silent ski
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-import pytest
+from _require import missing
 
 from flexdyn.data import DATA_FOLDER
 
@@ -30,7 +29,5 @@ def shared_data(name: str) -> Path:
     for root in (SHIPPED_ROOT, DATA_ROOT):
         if (root / name).exists():
             return root / name
-    reason = f"data {name!r} is not shipped (in {SHIPPED_ROOT}) and not found at {DATA_ROOT / name}"
-    if os.environ.get("CI", "").strip().lower() == "true":
-        pytest.fail(f"{reason}; CI=true and the CI run always has the shared data", pytrace=False)
-    pytest.skip(reason)
+    missing(f"data {name!r}", f"not shipped (in {SHIPPED_ROOT}) and not found at {DATA_ROOT / name}; the CI run "
+            "always has the shared data")

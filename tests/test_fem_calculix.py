@@ -6,10 +6,9 @@ cross-check is what proves the FE on every CI run.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import pytest
+from _require import missing
 
 from flexdyn import fem
 from flexdyn.fem import calculix as cx
@@ -31,9 +30,7 @@ TOL_3D = 1e-5
 def ccx():
     exe = cx.ccx_path()
     if exe is None:
-        if os.environ.get("CI", "").lower() == "true":
-            pytest.fail("CI=true but CalculiX (ccx) is not installed: the FE cross-check cannot run")
-        pytest.skip("CalculiX (ccx) is not installed")
+        missing("CalculiX (ccx)", "the FE cross-check needs it: ./setup.sh --test installs calculix-ccx")
     return exe
 
 

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import json
-import os
 
 import pytest
+from _require import missing
 
 from flexdyn.cli import main
 from flexdyn.fem import calculix as cx
@@ -35,11 +35,10 @@ def test_plane_strain_is_higher(capsys):
     assert strain / stress == pytest.approx((1 / (1 - 0.29**2)) ** 0.5, rel=2e-3)
 
 
+@pytest.mark.calculix
 def test_calculix_object(capsys):
     if cx.ccx_path() is None:
-        if os.environ.get("CI", "").lower() == "true":
-            pytest.fail("CI=true but CalculiX (ccx) is not installed")
-        pytest.skip("CalculiX (ccx) is not installed")
+        missing("CalculiX (ccx)", "./setup.sh --test installs calculix-ccx")
     data = run_json(capsys, "--modes", "3", "--calculix")
     check = data["calculix"]
     assert len(check["frequencies"]) == 3

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from _figures import checking_figures, doubled, figure_problems
+from _require import missing
 
 from flexdyn.cli import main
 from flexdyn.report import HtmlDocument, format_number, jsonable, versions
@@ -25,9 +26,7 @@ def chromium(which=shutil.which, candidates=("/usr/bin/chromium",), environ=os.e
     """The browser, or skip; on CI (CI=true) a missing browser is a failure, not a skip."""
     path = which("chromium") or next((c for c in candidates if Path(c).exists()), None)
     if path is None:
-        if environ.get("CI", "").lower() == "true":
-            pytest.fail("CI=true but chromium is not installed: run ./setup.sh --test (apt-get install chromium)")
-        pytest.skip("chromium is not installed (./setup.sh --test installs it)")
+        missing("chromium", "./setup.sh --test installs it (apt-get install chromium)", environ)
     return path
 
 
@@ -127,6 +126,7 @@ def test_report_json_has_every_result(report_dir):
     assert (report_dir / "figures" / "mechanism.svg").exists()
 
 
+@pytest.mark.browser
 def test_report_renders_in_a_real_browser_with_figures_and_tables(report_dir):
     """Open the report in headless chromium: every image decoded, tables present, and a screenshot kept."""
     page = (report_dir / "report.html").resolve().as_uri()
@@ -153,6 +153,7 @@ def test_report_renders_in_a_real_browser_with_figures_and_tables(report_dir):
     assert np.mean(pixels[..., :3].mean(axis=2) < 0.9) > 0.03
 
 
+@pytest.mark.browser
 def test_a_broken_image_is_detected_by_the_render_check(tmp_path):
     # The check is not vacuous: an image that cannot be decoded is not counted.
     import matplotlib
