@@ -32,11 +32,12 @@ from __future__ import annotations
 
 from collections import Counter, deque
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from . import geometry
-from .model import Body, Hinge, Mechanism
+from .model import Body, Hinge, Mechanism, Port
 
 __all__ = ["LENGTH_TOL", "check", "grubler", "hinge_end_bodies", "hinge_tolerance", "length_tolerance"]
 
@@ -126,9 +127,40 @@ def _default_label(kind: str, name: str) -> str:
     return f"{kind} '{name}'"
 
 
+@dataclass(frozen=True, eq=False)
+class _Context:
+    """What every rule of :func:`check` reads: the mechanism, its entries by name, the drawing's tolerance and
+    how messages name entries and coordinates."""
+
+    mech: Mechanism
+    label: Callable[[str, str], str]
+    unit: str
+    scale: float
+    tol: float
+    bodies: dict[str, Body]
+    hinges: dict[str, Hinge]
+    ports: dict[str, Port]
+
+    def at(self, p) -> str:
+        """A point in the messages' unit."""
+        return _fmt_point(p, self.unit, self.scale)
+
+
+@dataclass(frozen=True, eq=False)
+class _Drawn:
+    """The bodies whose outline and holes passed the outline rules (``names``; ``bodies`` in file order)."""
+
+    names: frozenset[str]
+    bodies: tuple[Body, ...]
+
+
 def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
           unit: str = "mm", scale: float = 1e-3, ordered: bool = True) -> list[str]:
     """Every rule of the module docstring, as a list of problems (empty when the mechanism is valid).
+
+    The rules run in this order: unique names, what the file describes (bodies or a lumped table), outlines
+    and holes, masses of moving bodies, body contacts, hinges, connectivity, then ports, point masses, sensors
+    and actuators.
 
     Parameters
     ----------
@@ -141,18 +173,36 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
         Also require every drawn hinge's ``between`` in the order (body at -l/2, body at +l/2), as
         :func:`~flexdyn.mechanism.load` produces it (a file may give either order).
     """
+    ctx = _Context(mech=mech, label=label, unit=unit, scale=scale, tol=length_tolerance(mech),
+                   bodies={b.name: b for b in mech.bodies}, hinges={h.name: h for h in mech.hinges},
+                   ports={p.name: p for p in mech.ports})
+    problems = _check_names(ctx)
+    problems += _check_contents(ctx)
+    outline_problems, drawn = _check_outlines(ctx)
+    problems += outline_problems
+    problems += _check_masses(ctx, drawn)
+    problems += _check_body_contacts(ctx, drawn)
+    problems += _check_hinges(ctx, drawn, ordered)
+    problems += _check_connectivity(ctx)
+    problems += _check_points(ctx, drawn)
+    return problems
+
+
+def _check_names(ctx: _Context) -> list[str]:
+    """Names are unique within each kind."""
+    mech = ctx.mech
     problems: list[str] = []
-    tol = length_tolerance(mech)
     for kind, items in (("body", mech.bodies), ("hinge", mech.hinges), ("port", mech.ports),
                         ("sensor", mech.sensors), ("point_mass", mech.point_masses),
                         ("actuator", mech.actuators)):
-        problems += _duplicates(kind, items, label)
+        problems += _duplicates(kind, items, ctx.label)
+    return problems
 
-    bodies = {b.name: b for b in mech.bodies}
-    hinges = {h.name: h for h in mech.hinges}
-    ports = {p.name: p for p in mech.ports}
-    at = lambda p: _fmt_point(p, unit, scale)  # noqa: E731
 
+def _check_contents(ctx: _Context) -> list[str]:
+    """Something to analyze: a fixed and a moving body, or a lumped table whose springs name hinges."""
+    mech = ctx.mech
+    problems: list[str] = []
     if mech.lumped is None:
         if not mech.bodies:
             problems.append("nothing to analyze: give [[body]] entries (with [[hinge]] entries joining them) "
@@ -163,137 +213,187 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
             problems.append("every body is fixed: nothing can move")
     else:
         for i, spring in enumerate(mech.lumped.springs):
-            if spring.hinge not in hinges:
+            if spring.hinge not in ctx.hinges:
                 problems.append(f"[lumped]: springs #{i + 1}: hinge = {spring.hinge!r} is not a hinge of this "
-                                f"file (hinges: {', '.join(hinges) or 'none'})")
+                                f"file (hinges: {', '.join(ctx.hinges) or 'none'})")
+    return problems
 
-    # Outlines.
-    good_outline: set[str] = set()
-    for body in mech.bodies:
+
+def _check_outlines(ctx: _Context) -> tuple[list[str], _Drawn]:
+    """Outlines and holes are simple polygons, holes lie inside the outline and apart; and the bodies that
+    passed."""
+    problems: list[str] = []
+    good: list[Body] = []
+    for body in ctx.mech.bodies:
         if body.outline is None:
             continue
-        ok = True
-        reason = geometry.polygon_problem(body.outline, tol, at)
-        if reason:
-            problems.append(f"{label('body', body.name)}: outline {reason}")
-            ok = False
-        for k, hole in enumerate(body.holes):
-            reason = geometry.polygon_problem(hole, tol, at)
-            if reason:
-                problems.append(f"{label('body', body.name)}: hole #{k + 1} {reason}")
-                ok = False
-            # Boundaries that do not meet leave the hole wholly inside or wholly outside: one vertex tells.
-            elif ok and (geometry.boundaries_meet(hole, body.outline, tol)
-                         or geometry.locate(hole[0], body.outline, (), tol) != "inside"):
-                problems.append(f"{label('body', body.name)}: hole #{k + 1} is not inside the outline "
-                                "(a hole must lie strictly inside it)")
-                ok = False
-        for k in range(len(body.holes)):
-            for m in range(k + 1, len(body.holes)):
-                a, b = (body.holes[k], ()), (body.holes[m], ())
-                if ok and (geometry.regions_overlap(a, b, tol)
-                           or geometry.boundaries_meet(a[0], b[0], tol)):
-                    problems.append(f"{label('body', body.name)}: holes #{k + 1} and #{m + 1} overlap or "
-                                    "touch")
-                    ok = False
-        if ok:
-            good_outline.add(body.name)
-    for body in mech.moving_bodies:
-        measurable = body.outline is None or body.name in good_outline
-        if measurable and not (body.mass > 0 and body.inertia > 0):
-            problems.append(f"{label('body', body.name)}: a moving body needs mass > 0 and inertia > 0 "
-                            f"(mass = {body.mass:g} kg, inertia = {body.inertia:g} kg m^2)")
+        found = _outline_problems(ctx, body)
+        problems += found
+        if not found:
+            good.append(body)
+    return problems, _Drawn(frozenset(b.name for b in good), tuple(good))
 
-    drawn = [b for b in mech.bodies if b.name in good_outline]
-    for i, a in enumerate(drawn):
-        for b in drawn[i + 1:]:
+
+def _outline_problems(ctx: _Context, body: Body) -> list[str]:
+    """The outline rules of one drawn body; after its first problem only polygon problems of holes follow."""
+    tol, name = ctx.tol, ctx.label("body", body.name)
+    problems: list[str] = []
+    reason = geometry.polygon_problem(body.outline, tol, ctx.at)
+    if reason:
+        problems.append(f"{name}: outline {reason}")
+    for k, hole in enumerate(body.holes):
+        reason = geometry.polygon_problem(hole, tol, ctx.at)
+        if reason:
+            problems.append(f"{name}: hole #{k + 1} {reason}")
+        # Boundaries that do not meet leave the hole wholly inside or wholly outside: one vertex tells.
+        elif not problems and (geometry.boundaries_meet(hole, body.outline, tol)
+                               or geometry.locate(hole[0], body.outline, (), tol) != "inside"):
+            problems.append(f"{name}: hole #{k + 1} is not inside the outline "
+                            "(a hole must lie strictly inside it)")
+    for k in range(len(body.holes)):
+        for m in range(k + 1, len(body.holes)):
+            a, b = (body.holes[k], ()), (body.holes[m], ())
+            if not problems and (geometry.regions_overlap(a, b, tol)
+                                 or geometry.boundaries_meet(a[0], b[0], tol)):
+                problems.append(f"{name}: holes #{k + 1} and #{m + 1} overlap or touch")
+    return problems
+
+
+def _check_masses(ctx: _Context, drawn: _Drawn) -> list[str]:
+    """Moving bodies have positive mass and inertia (unless a bad outline leaves them unmeasured)."""
+    problems: list[str] = []
+    for body in ctx.mech.moving_bodies:
+        measurable = body.outline is None or body.name in drawn.names
+        if measurable and not (body.mass > 0 and body.inertia > 0):
+            problems.append(f"{ctx.label('body', body.name)}: a moving body needs mass > 0 and inertia > 0 "
+                            f"(mass = {body.mass:g} kg, inertia = {body.inertia:g} kg m^2)")
+    return problems
+
+
+def _check_body_contacts(ctx: _Context, drawn: _Drawn) -> list[str]:
+    """Bodies do not overlap, and share no boundary unless both are fixed."""
+    tol, label = ctx.tol, ctx.label
+    problems: list[str] = []
+    for i, a in enumerate(drawn.bodies):
+        for b in drawn.bodies[i + 1:]:
             if geometry.regions_overlap(_region(a), _region(b), tol):
                 problems.append(f"{label('body', a.name)}: overlaps {label('body', b.name)}")
                 continue
             shared = geometry.shared_boundary_length(_region(a), _region(b), tol)
             if shared > tol and not (a.fixed and b.fixed):
                 problems.append(
-                    f"{label('body', a.name)}: shares {shared / scale:.6g} {unit} of boundary with "
+                    f"{label('body', a.name)}: shares {shared / ctx.scale:.6g} {ctx.unit} of boundary with "
                     f"{label('body', b.name)}; in a monolithic part they would be one piece (join them by a "
                     "hinge with a gap between them, or merge them into one body)")
+    return problems
 
-    # Hinges.
+
+def _check_hinges(ctx: _Context, drawn: _Drawn, ordered: bool) -> list[str]:
+    """Every hinge's own rules in file order, then hinges do not overlap each other."""
+    problems: list[str] = []
     placed: list[tuple[Hinge, np.ndarray]] = []
-    for hinge in mech.hinges:
-        name = label("hinge", hinge.name)
-        if hinge.between is None:
-            if mech.lumped is None:
-                problems.append(f"{name}: between is required (the two bodies the hinge joins)")
-            continue
-        missing = [b for b in hinge.between if b not in bodies]
-        for b in missing:
-            problems.append(f"{name}: between names {b!r}, which is not a body of this file "
-                            f"(bodies: {', '.join(bodies) or 'none'})")
-        if missing:
-            continue
-        if all(bodies[b].fixed for b in hinge.between):
-            problems.append(f"{name}: joins two fixed bodies ({hinge.between[0]!r} and "
-                            f"{hinge.between[1]!r}); a hinge must carry at least one moving body")
-        if hinge.at is None:
-            problems.append(f"{name}: at is required (the centre of the neck)")
-            continue
-        if hinge.profile is None:
-            continue
-        length, height = float(hinge.profile.length), float(hinge.profile.height)
-        end_tol = hinge_tolerance(length, tol)
-        rect = geometry.hinge_rectangle(hinge.at, hinge.axis, length, height, shrink=end_tol)
-        placed.append((hinge, rect))
-        if all(b in good_outline for b in hinge.between):
-            order, ends = hinge_end_bodies(hinge, bodies, tol)
-            if order is not None and ordered and order != tuple(hinge.between):
-                problems.append(f"{name}: between = {tuple(hinge.between)} is not ordered as (body at the "
-                                f"-l/2 end, body at the +l/2 end); it should be {order}")
-            if order is None:
-                for word in ends:
-                    sign = -1 if word.startswith("-") else 1
-                    centre = geometry.hinge_frame_to_global([[sign * length / 2, 0.0]], hinge.at,
-                                                            hinge.axis)[0]
-                    gaps = ", ".join(
-                        f"{geometry.distance_to_boundary(centre, *_region(bodies[b])) / scale:.3g} {unit} "
-                        f"from {b!r}" for b in hinge.between)
-                    problems.append(
-                        f"{name}: its end face at x = {word} (centre {at(centre)}, {height / scale:.6g} "
-                        f"{unit} long, across the axis) does not lie on the boundary of body "
-                        f"{hinge.between[0]!r} or {hinge.between[1]!r} (within {end_tol / scale:.3g} {unit}; "
-                        f"its centre is {gaps}); check at, axis and the outlines")
-                if not ends:
-                    problems.append(f"{name}: both end faces lie on the same body; each of "
-                                    f"{hinge.between[0]!r} and {hinge.between[1]!r} must hold one end")
-        for body in drawn:
-            if geometry.regions_overlap(_region(body), (rect, ()), tol):
-                problems.append(f"{label('body', body.name)}: covers part of {name} between its end faces "
-                                f"(the hinge spans {length / scale:.6g} x {height / scale:.6g} {unit} around "
-                                f"{at(hinge.at)}; bodies abut a hinge at its end faces and leave its neck "
-                                "and notches free)")
+    for hinge in ctx.mech.hinges:
+        found, rect = _hinge_problems(ctx, drawn, hinge, ordered)
+        problems += found
+        if rect is not None:
+            placed.append((hinge, rect))
     for i, (h1, r1) in enumerate(placed):
         for h2, r2 in placed[i + 1:]:
-            if geometry.regions_overlap((r1, ()), (r2, ()), tol):
-                problems.append(f"{label('hinge', h1.name)}: overlaps {label('hinge', h2.name)}")
+            if geometry.regions_overlap((r1, ()), (r2, ()), ctx.tol):
+                problems.append(f"{ctx.label('hinge', h1.name)}: overlaps {ctx.label('hinge', h2.name)}")
+    return problems
 
-    # Connectivity through hinges.
-    if mech.bodies and any(b.fixed for b in mech.bodies):
-        neighbours: dict[str, set[str]] = {b.name: set() for b in mech.bodies}
-        for hinge in mech.hinges:
-            if hinge.between is not None and all(b in bodies for b in hinge.between):
-                neighbours[hinge.between[0]].add(hinge.between[1])
-                neighbours[hinge.between[1]].add(hinge.between[0])
-        reached = {b.name for b in mech.bodies if b.fixed}
-        queue = deque(reached)
-        while queue:
-            for nxt in neighbours[queue.popleft()] - reached:
-                reached.add(nxt)
-                queue.append(nxt)
-        for body in mech.moving_bodies:
-            if body.name not in reached:
-                problems.append(f"{label('body', body.name)}: is not connected to a fixed body through "
-                                "hinges")
 
-    # Ports, point masses, sensors, actuators.
+def _hinge_problems(ctx: _Context, drawn: _Drawn, hinge: Hinge,
+                    ordered: bool) -> tuple[list[str], np.ndarray | None]:
+    """One hinge's references, end faces and free neck; and its neck rectangle when it has a profile."""
+    name, bodies = ctx.label("hinge", hinge.name), ctx.bodies
+    problems: list[str] = []
+    if hinge.between is None:
+        if ctx.mech.lumped is None:
+            problems.append(f"{name}: between is required (the two bodies the hinge joins)")
+        return problems, None
+    missing = [b for b in hinge.between if b not in bodies]
+    for b in missing:
+        problems.append(f"{name}: between names {b!r}, which is not a body of this file "
+                        f"(bodies: {', '.join(bodies) or 'none'})")
+    if missing:
+        return problems, None
+    if all(bodies[b].fixed for b in hinge.between):
+        problems.append(f"{name}: joins two fixed bodies ({hinge.between[0]!r} and "
+                        f"{hinge.between[1]!r}); a hinge must carry at least one moving body")
+    if hinge.at is None:
+        problems.append(f"{name}: at is required (the centre of the neck)")
+        return problems, None
+    if hinge.profile is None:
+        return problems, None
+    length, height = float(hinge.profile.length), float(hinge.profile.height)
+    rect = geometry.hinge_rectangle(hinge.at, hinge.axis, length, height,
+                                    shrink=hinge_tolerance(length, ctx.tol))
+    if all(b in drawn.names for b in hinge.between):
+        problems += _hinge_end_problems(ctx, hinge, ordered)
+    for body in drawn.bodies:
+        if geometry.regions_overlap(_region(body), (rect, ()), ctx.tol):
+            problems.append(f"{ctx.label('body', body.name)}: covers part of {name} between its end faces "
+                            f"(the hinge spans {length / ctx.scale:.6g} x {height / ctx.scale:.6g} {ctx.unit} "
+                            f"around {ctx.at(hinge.at)}; bodies abut a hinge at its end faces and leave its neck "
+                            "and notches free)")
+    return problems, rect
+
+
+def _hinge_end_problems(ctx: _Context, hinge: Hinge, ordered: bool) -> list[str]:
+    """Each end face of a drawn hinge lies on one of its bodies, one end per body, in ``between``'s order."""
+    name, unit, scale = ctx.label("hinge", hinge.name), ctx.unit, ctx.scale
+    length, height = float(hinge.profile.length), float(hinge.profile.height)
+    end_tol = hinge_tolerance(length, ctx.tol)
+    problems: list[str] = []
+    order, ends = hinge_end_bodies(hinge, ctx.bodies, ctx.tol)
+    if order is not None and ordered and order != tuple(hinge.between):
+        problems.append(f"{name}: between = {tuple(hinge.between)} is not ordered as (body at the "
+                        f"-l/2 end, body at the +l/2 end); it should be {order}")
+    if order is None:
+        for word in ends:
+            sign = -1 if word.startswith("-") else 1
+            centre = geometry.hinge_frame_to_global([[sign * length / 2, 0.0]], hinge.at, hinge.axis)[0]
+            gaps = ", ".join(
+                f"{geometry.distance_to_boundary(centre, *_region(ctx.bodies[b])) / scale:.3g} {unit} "
+                f"from {b!r}" for b in hinge.between)
+            problems.append(
+                f"{name}: its end face at x = {word} (centre {ctx.at(centre)}, {height / scale:.6g} "
+                f"{unit} long, across the axis) does not lie on the boundary of body "
+                f"{hinge.between[0]!r} or {hinge.between[1]!r} (within {end_tol / scale:.3g} {unit}; "
+                f"its centre is {gaps}); check at, axis and the outlines")
+        if not ends:
+            problems.append(f"{name}: both end faces lie on the same body; each of "
+                            f"{hinge.between[0]!r} and {hinge.between[1]!r} must hold one end")
+    return problems
+
+
+def _check_connectivity(ctx: _Context) -> list[str]:
+    """Every moving body is reached from a fixed body through hinges (checked when some body is fixed)."""
+    mech, bodies = ctx.mech, ctx.bodies
+    if not (mech.bodies and any(b.fixed for b in mech.bodies)):
+        return []
+    neighbours: dict[str, set[str]] = {b.name: set() for b in mech.bodies}
+    for hinge in mech.hinges:
+        if hinge.between is not None and all(b in bodies for b in hinge.between):
+            neighbours[hinge.between[0]].add(hinge.between[1])
+            neighbours[hinge.between[1]].add(hinge.between[0])
+    reached = {b.name for b in mech.bodies if b.fixed}
+    queue = deque(reached)
+    while queue:
+        for nxt in neighbours[queue.popleft()] - reached:
+            reached.add(nxt)
+            queue.append(nxt)
+    return [f"{ctx.label('body', body.name)}: is not connected to a fixed body through hinges"
+            for body in mech.moving_bodies if body.name not in reached]
+
+
+def _check_points(ctx: _Context, drawn: _Drawn) -> list[str]:
+    """Ports and point masses lie on their body; sensors and actuators name ports; actuators drive moving
+    bodies."""
+    mech, label, bodies, ports = ctx.mech, ctx.label, ctx.bodies, ctx.ports
+    problems: list[str] = []
     for kind, items in (("port", mech.ports), ("point_mass", mech.point_masses)):
         for item in items:
             if item.body not in bodies:
@@ -301,10 +401,10 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
                                 f"(bodies: {', '.join(bodies) or 'none'})")
                 continue
             body = bodies[item.body]
-            if body.name in good_outline and geometry.locate(item.at, body.outline, body.holes,
-                                                             tol) == "outside":
-                problems.append(f"{label(kind, item.name)}: at = {at(item.at)} is not on body {body.name!r} "
-                                "(it must lie inside or on the body's outline)")
+            if body.name in drawn.names and geometry.locate(item.at, body.outline, body.holes,
+                                                            ctx.tol) == "outside":
+                problems.append(f"{label(kind, item.name)}: at = {ctx.at(item.at)} is not on body "
+                                f"{body.name!r} (it must lie inside or on the body's outline)")
     for kind, items in (("sensor", mech.sensors), ("actuator", mech.actuators)):
         for item in items:
             if item.port not in ports:
