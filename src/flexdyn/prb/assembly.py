@@ -137,8 +137,70 @@ class LinearModel:
         return A, B
 
 
+@dataclass(frozen=True, eq=False)
+class _Layout:
+    """The full body coordinates ``q``: ``x[body], y[body], phi[body]`` of each moving body from ``offsets``,
+    and each body's reference point (its centroid, m) in ``refs``."""
+
+    offsets: dict[str, int]
+    refs: dict[str, np.ndarray]
+    names: tuple[str, ...]
+
+    @property
+    def size(self) -> int:
+        """Number of full body coordinates."""
+        return 3 * len(self.offsets)
+
+    def body_row(self, body_name: str, row3: np.ndarray) -> np.ndarray:
+        """A row on one body's (x, y, phi) spread onto ``q`` (zero for a fixed body)."""
+        full = np.zeros(self.size)
+        if body_name in self.offsets:
+            full[self.offsets[body_name]:self.offsets[body_name] + 3] = row3
+        return full
+
+    def pair_rows(self, a: str, b: str, rows6: np.ndarray) -> np.ndarray:
+        """Rows on (x, y, phi) of body ``a`` then body ``b`` spread onto ``q``."""
+        rows6 = np.atleast_2d(rows6)
+        full = np.zeros((rows6.shape[0], self.size))
+        for name, cols in ((a, rows6[:, :3]), (b, rows6[:, 3:])):
+            if name in self.offsets:
+                full[:, self.offsets[name]:self.offsets[name] + 3] += cols
+        return full
+
+
+@dataclass(frozen=True, eq=False)
+class _HingeParts:
+    """What the hinges put on ``q``, in hinge file order: springs (prb), dampers, rotation rows, stiffness used,
+    joint constraints (prb), 3-DOF elements (compliance), compliance models used, and notes for the
+    assumptions."""
+
+    springs: tuple[SpringPart, ...]
+    dampers: tuple[tuple[np.ndarray, float], ...]
+    rotation_rows: dict[str, np.ndarray]
+    stiffness: dict[str, float]
+    constraints: tuple[np.ndarray, ...]
+    elements: dict[str, tuple[np.ndarray, np.ndarray, float]]
+    compliance_models: frozenset[str]
+    notes: tuple[str, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class _Coordinates:
+    """The independent coordinates ``z``: ``q = basis @ z``, their names and units, and the assumption that
+    names the hinge model."""
+
+    basis: np.ndarray
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    assumption: str
+
+
 def build(mechanism, hinge_model: str | None = None, coordinates: list[str] | None = None) -> LinearModel:
     """Assemble the linear model of ``mechanism``.
+
+    The steps: the full body coordinates and the bodies' masses, the hinge elements (springs and joint
+    constraints, or 3-DOF elements) and the actuators, the independent coordinates (null space of the
+    constraints), the matrices on them with the damping, and the assumptions made.
 
     Parameters
     ----------
@@ -161,35 +223,163 @@ def build(mechanism, hinge_model: str | None = None, coordinates: list[str] | No
     if not mechanism.moving_bodies:
         raise InputError(f"mechanism '{mechanism.name}': no moving body")
 
+    layout = _layout(mechanism)
+    port_rows = _port_rows(mechanism, layout)
+    mass_parts = _mass_parts(mechanism, layout.offsets, layout.refs)
+    hinges = _hinge_parts(mechanism, layout, hinge_model)
+    springs, dampers = _actuator_parts(mechanism, port_rows, hinges)
+    M_full, K_full, C_full = _full_matrices(layout.size, mass_parts, springs, hinges.elements, dampers)
+    coords = (_prb_coordinates(mechanism, layout, hinges, port_rows, coordinates) if hinge_model == "prb"
+              else _compliance_coordinates(layout, hinges))
+    basis = coords.basis
+
+    M = _symmetric(basis.T @ M_full @ basis)
+    K = _symmetric(basis.T @ K_full @ basis)
+    C_dampers = _symmetric(basis.T @ C_full @ basis)
+    _check_mass(M, mechanism)
+    C, damping_text = _damping(mechanism.damping, M, K, C_dampers, bool(dampers))
+    assumptions = (coords.assumption, *_model_assumptions(mechanism), *hinges.notes, damping_text)
+
+    return LinearModel(
+        M=M, C=C, K=K, coordinates=coords.names, coordinate_units=coords.units,
+        ports={p: r @ basis for p, r in port_rows.items()},
+        port_units=dict.fromkeys(port_rows, "m"),
+        hinge_rotations={h: r @ basis for h, r in hinges.rotation_rows.items()},
+        hinge_stiffness=hinges.stiffness, hinge_model=hinge_model, mechanism=mechanism, basis=basis,
+        full_coordinates=layout.names, body_offsets=layout.offsets, mass_parts=tuple(mass_parts),
+        spring_parts=springs,
+        hinge_elements={h: (D @ basis, K_e, length) for h, (D, K_e, length) in hinges.elements.items()},
+        damping=damping_text, assumptions=assumptions,
+        details={"constraint_count": len(hinges.constraints) * 2, "full_dof": layout.size,
+                 "C_dampers": C_dampers},
+    )
+
+
+def _layout(mechanism) -> _Layout:
+    """Moving bodies in file order, three coordinates each; every body's centroid as its reference point."""
     offsets = {b.name: 3 * i for i, b in enumerate(mechanism.moving_bodies)}
     refs = {b.name: np.asarray(b.centroid, dtype=float) for b in mechanism.bodies}
-    n_full = 3 * len(offsets)
-    full_names = tuple(f"{axis}[{name}]" for name in offsets for axis in ("x", "y", "phi"))
+    names = tuple(f"{axis}[{name}]" for name in offsets for axis in ("x", "y", "phi"))
+    return _Layout(offsets=offsets, refs=refs, names=names)
 
-    def body_row(body_name: str, row3: np.ndarray) -> np.ndarray:
-        full = np.zeros(n_full)
-        if body_name in offsets:
-            full[offsets[body_name]:offsets[body_name] + 3] = row3
-        return full
 
-    def pair_rows(a: str, b: str, rows6: np.ndarray) -> np.ndarray:
-        rows6 = np.atleast_2d(rows6)
-        full = np.zeros((rows6.shape[0], n_full))
-        for name, cols in ((a, rows6[:, :3]), (b, rows6[:, 3:])):
-            if name in offsets:
-                full[:, offsets[name]:offsets[name] + 3] += cols
-        return full
-
-    port_rows_full = {}
+def _port_rows(mechanism, layout: _Layout) -> dict[str, np.ndarray]:
+    """Each port's row on ``q``: the displacement of its point along its direction."""
+    rows = {}
     for port in mechanism.ports:
         direction = np.asarray(port.direction, dtype=float)
-        port_rows_full[port.name] = body_row(port.body, direction @ point_map(port.at, refs[port.body]))
+        rows[port.name] = layout.body_row(port.body, direction @ point_map(port.at, layout.refs[port.body]))
+    return rows
 
-    mass_parts = _mass_parts(mechanism, offsets, refs)
+
+def _hinge_parts(mechanism, layout: _Layout, hinge_model: str) -> _HingeParts:
+    """Each hinge as a torsional spring and revolute joint (prb) or a 3-DOF elastic element (compliance)."""
+    springs: list[SpringPart] = []
+    dampers: list[tuple[np.ndarray, float]] = []
+    rotation_rows: dict[str, np.ndarray] = {}
+    stiffness: dict[str, float] = {}
+    constraints: list[np.ndarray] = []
+    elements: dict[str, tuple[np.ndarray, np.ndarray, float]] = {}
+    models: set[str] = set()
+    notes: list[str] = []
+    refs = layout.refs
+    for hinge in mechanism.hinges:
+        a, b = hinge.between
+        if a not in layout.offsets and b not in layout.offsets:
+            notes.append(f"hinge '{hinge.name}' joins two fixed bodies and is ignored")
+            continue
+        row = layout.pair_rows(a, b, rotation_row())[0]
+        rotation_rows[hinge.name] = row
+        if hinge.damping:
+            dampers.append((row, float(hinge.damping)))
+        if hinge_model == "prb":
+            k = hinge_stiffness(hinge, mechanism)
+            stiffness[hinge.name] = k
+            springs.append(SpringPart(f"hinge {hinge.name}", row, k))
+            constraints.append(layout.pair_rows(a, b, revolute_rows(hinge.at, refs[a], refs[b])))
+        else:
+            matrix, length, used = hinge_compliance(hinge, mechanism)
+            if hinge.stiffness is not None:
+                notes.append(f"hinge '{hinge.name}': its given stiffness is used by the prb model only; "
+                             "the compliance model takes the full matrix of its profile")
+            models.add(used)
+            stiffness[hinge.name] = 1.0 / matrix[2, 2]
+            D, K_e = compliance_element(matrix, length, hinge.axis, hinge.at, refs[a], refs[b])
+            elements[hinge.name] = (layout.pair_rows(a, b, D), K_e, length)
+    return _HingeParts(springs=tuple(springs), dampers=tuple(dampers), rotation_rows=rotation_rows,
+                       stiffness=stiffness, constraints=tuple(constraints), elements=elements,
+                       compliance_models=frozenset(models), notes=tuple(notes))
+
+
+def _actuator_parts(mechanism, port_rows: dict[str, np.ndarray], hinges: _HingeParts):
+    """All springs and dampers: the hinges' first, then each actuator's axial spring and damper to ground."""
+    springs, dampers = list(hinges.springs), list(hinges.dampers)
+    for actuator in mechanism.actuators:
+        row = port_rows[actuator.port]
+        springs.append(SpringPart(f"actuator {actuator.name}", row, float(actuator.stiffness)))
+        if actuator.damping:
+            dampers.append((row, float(actuator.damping)))
+    return tuple(springs), tuple(dampers)
+
+
+def _full_matrices(n_full: int, mass_parts, springs, elements, dampers):
+    """M, K and C on the full body coordinates, summed in the order given."""
     M_full = np.zeros((n_full, n_full))
     for part in mass_parts:
         M_full[np.ix_(part.index, part.index)] += part.matrix
+    K_full = np.zeros((n_full, n_full))
+    for spring in springs:
+        K_full += spring.stiffness * np.outer(spring.row, spring.row)
+    for D, K_e, _ in elements.values():
+        K_full += D.T @ K_e @ D
+    C_full = np.zeros((n_full, n_full))
+    for row, c in dampers:
+        C_full += c * np.outer(row, row)
+    return M_full, K_full, C_full
 
+
+def _prb_coordinates(mechanism, layout: _Layout, hinges: _HingeParts, port_rows: dict[str, np.ndarray],
+                     coordinates: list[str] | None) -> _Coordinates:
+    """The null space of the joint constraints, expressed in hinge rotations and port motions that span it
+    (``coordinates`` when given), else in anonymous ``z1, z2, ...``."""
+    jacobian = np.vstack(hinges.constraints) if hinges.constraints else np.zeros((0, layout.size))
+    N = null_space(jacobian)
+    if N.shape[1] == 0:
+        raise InputError(f"mechanism '{mechanism.name}': the joints lock every body (0 degrees of freedom)")
+    names = [h.name for h in mechanism.hinges if h.name in hinges.rotation_rows]
+    candidates = [(f"theta[{n}]", "rad", hinges.rotation_rows[n]) for n in names]
+    candidates += [(f"u[{p}]", "m", r) for p, r in port_rows.items()]
+    if coordinates:
+        by_key = {c[0][c[0].index("[") + 1:-1]: c for c in candidates}
+        unknown = [c for c in coordinates if c not in by_key]
+        if unknown:
+            raise InputError(f"coordinates {unknown}: not a hinge or port of '{mechanism.name}'")
+        candidates = [by_key[c] for c in coordinates]
+    basis, chosen = independent_coordinates(N, np.array([c[2] for c in candidates]))
+    if len(chosen) == N.shape[1]:
+        coord_names = tuple(candidates[i][0] for i in chosen)
+        coord_units = tuple(candidates[i][1] for i in chosen)
+    elif coordinates:
+        raise InputError(f"coordinates {coordinates} do not describe the {N.shape[1]} independent motions "
+                         f"of '{mechanism.name}'")
+    else:
+        coord_names = tuple(f"z{i + 1}" for i in range(N.shape[1]))
+        coord_units = ("-",) * N.shape[1]
+    return _Coordinates(basis=basis, names=coord_names, units=coord_units,
+                        assumption="hinge model prb: revolute joint and torsional spring at each neck centre")
+
+
+def _compliance_coordinates(layout: _Layout, hinges: _HingeParts) -> _Coordinates:
+    """The full body coordinates themselves (no constraints)."""
+    return _Coordinates(
+        basis=np.eye(layout.size), names=layout.names,
+        units=tuple("rad" if n.startswith("phi") else "m" for n in layout.names),
+        assumption="hinge model compliance: each hinge a 3-DOF elastic element from its full "
+                   f"compliance matrix ({', '.join(sorted(hinges.compliance_models))}), no constraints")
+
+
+def _model_assumptions(mechanism) -> list[str]:
+    """What every drawn model assumes, and the actuators' model when there are actuators."""
     assumptions = [
         "linearised about the drawn configuration (small rotations)",
         "rigid links; hinge masses neglected (the neck material belongs to no body)",
@@ -197,102 +387,7 @@ def build(mechanism, hinge_model: str | None = None, coordinates: list[str] | No
     ]
     if mechanism.actuators:
         assumptions.append("actuators: axial spring and damper to ground; moving mass along the actuator axis")
-
-    springs: list[SpringPart] = []
-    dampers: list[tuple[np.ndarray, float]] = []
-    rotation_rows_full: dict[str, np.ndarray] = {}
-    stiffness_used: dict[str, float] = {}
-    constraints: list[np.ndarray] = []
-    elements_full: dict[str, tuple[np.ndarray, np.ndarray, float]] = {}
-    compliance_models: set[str] = set()
-    for hinge in mechanism.hinges:
-        a, b = hinge.between
-        if a not in offsets and b not in offsets:
-            assumptions.append(f"hinge '{hinge.name}' joins two fixed bodies and is ignored")
-            continue
-        row = pair_rows(a, b, rotation_row())[0]
-        rotation_rows_full[hinge.name] = row
-        if hinge.damping:
-            dampers.append((row, float(hinge.damping)))
-        if hinge_model == "prb":
-            k = hinge_stiffness(hinge, mechanism)
-            stiffness_used[hinge.name] = k
-            springs.append(SpringPart(f"hinge {hinge.name}", row, k))
-            constraints.append(pair_rows(a, b, revolute_rows(hinge.at, refs[a], refs[b])))
-        else:
-            matrix, length, used = hinge_compliance(hinge, mechanism)
-            if hinge.stiffness is not None:
-                assumptions.append(f"hinge '{hinge.name}': its given stiffness is used by the prb model only; "
-                                   "the compliance model takes the full matrix of its profile")
-            compliance_models.add(used)
-            stiffness_used[hinge.name] = 1.0 / matrix[2, 2]
-            D, K_e = compliance_element(matrix, length, hinge.axis, hinge.at, refs[a], refs[b])
-            elements_full[hinge.name] = (pair_rows(a, b, D), K_e, length)
-    for actuator in mechanism.actuators:
-        row = port_rows_full[actuator.port]
-        springs.append(SpringPart(f"actuator {actuator.name}", row, float(actuator.stiffness)))
-        if actuator.damping:
-            dampers.append((row, float(actuator.damping)))
-
-    K_full = np.zeros((n_full, n_full))
-    for spring in springs:
-        K_full += spring.stiffness * np.outer(spring.row, spring.row)
-    for D, K_e, _ in elements_full.values():
-        K_full += D.T @ K_e @ D
-    C_full = np.zeros((n_full, n_full))
-    for row, c in dampers:
-        C_full += c * np.outer(row, row)
-
-    if hinge_model == "prb":
-        jacobian = np.vstack(constraints) if constraints else np.zeros((0, n_full))
-        N = null_space(jacobian)
-        if N.shape[1] == 0:
-            raise InputError(f"mechanism '{mechanism.name}': the joints lock every body (0 degrees of freedom)")
-        names = [h.name for h in mechanism.hinges if h.name in rotation_rows_full]
-        candidates = [(f"theta[{n}]", "rad", rotation_rows_full[n]) for n in names]
-        candidates += [(f"u[{p}]", "m", r) for p, r in port_rows_full.items()]
-        if coordinates:
-            by_key = {c[0][c[0].index("[") + 1:-1]: c for c in candidates}
-            unknown = [c for c in coordinates if c not in by_key]
-            if unknown:
-                raise InputError(f"coordinates {unknown}: not a hinge or port of '{mechanism.name}'")
-            candidates = [by_key[c] for c in coordinates]
-        basis, chosen = independent_coordinates(N, np.array([c[2] for c in candidates]))
-        if len(chosen) == N.shape[1]:
-            coord_names = tuple(candidates[i][0] for i in chosen)
-            coord_units = tuple(candidates[i][1] for i in chosen)
-        elif coordinates:
-            raise InputError(f"coordinates {coordinates} do not describe the {N.shape[1]} independent motions "
-                             f"of '{mechanism.name}'")
-        else:
-            coord_names = tuple(f"z{i + 1}" for i in range(N.shape[1]))
-            coord_units = ("-",) * N.shape[1]
-        assumptions.insert(0, "hinge model prb: revolute joint and torsional spring at each neck centre")
-    else:
-        basis = np.eye(n_full)
-        coord_names, coord_units = full_names, tuple("rad" if n.startswith("phi") else "m" for n in full_names)
-        assumptions.insert(0, "hinge model compliance: each hinge a 3-DOF elastic element from its full "
-                              f"compliance matrix ({', '.join(sorted(compliance_models))}), no constraints")
-
-    M = _symmetric(basis.T @ M_full @ basis)
-    K = _symmetric(basis.T @ K_full @ basis)
-    C_dampers = _symmetric(basis.T @ C_full @ basis)
-    _check_mass(M, mechanism)
-    C, damping_text = _damping(mechanism.damping, M, K, C_dampers, bool(dampers))
-    assumptions.append(damping_text)
-
-    return LinearModel(
-        M=M, C=C, K=K, coordinates=coord_names, coordinate_units=coord_units,
-        ports={p: r @ basis for p, r in port_rows_full.items()},
-        port_units=dict.fromkeys(port_rows_full, "m"),
-        hinge_rotations={h: r @ basis for h, r in rotation_rows_full.items()},
-        hinge_stiffness=stiffness_used, hinge_model=hinge_model, mechanism=mechanism, basis=basis,
-        full_coordinates=full_names, body_offsets=offsets, mass_parts=tuple(mass_parts),
-        spring_parts=tuple(springs),
-        hinge_elements={h: (D @ basis, K_e, length) for h, (D, K_e, length) in elements_full.items()},
-        damping=damping_text, assumptions=tuple(assumptions),
-        details={"constraint_count": len(constraints) * 2, "full_dof": n_full, "C_dampers": C_dampers},
-    )
+    return assumptions
 
 
 def _mass_parts(mechanism, offsets, refs) -> list[MassPart]:
