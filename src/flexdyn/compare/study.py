@@ -160,6 +160,40 @@ def _identify_file(path):
     return identify(read_record(path))
 
 
+@dataclass(frozen=True, eq=False)
+class _Release:
+    """The free-decay experiment: the output read, the PRB mode released and how far, the FE mode paired.
+
+    Attributes
+    ----------
+    channel, unit : str
+        The output port and its unit ("m" or "rad").
+    amplitude : float
+        The output's initial displacement is ``-amplitude`` (m or rad).
+    row : ndarray
+        The output port's row (reads the output from the PRB coordinates).
+    x0 : ndarray
+        The PRB initial displacement: the released mode scaled to ``-amplitude`` at the output.
+    mode : int
+        The released PRB mode, 0-based; ``reason`` says why.
+    fem_mode : int or None
+        The released FE mode, 0-based (None: no FE transient); ``fem_reason`` says why.
+    shortest_period : float or None
+        The PRB model's fastest period, s (bounds the default duration).
+    """
+
+    channel: str
+    unit: str
+    amplitude: float
+    row: np.ndarray
+    x0: np.ndarray
+    mode: int
+    reason: str
+    fem_mode: int | None
+    fem_reason: str
+    shortest_period: float | None
+
+
 def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool = False,
                       fem_options: dict | None = None, zetas=None, output: str | None = None,
                       integrators=None, duration: float | None = None, amplitude: float | None = None,
@@ -200,53 +234,94 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
         dominates the output port (smallest effective mass there). The FE transient releases the FE mode paired
         with it by shape.
     """
-    from .. import prb
-
     say = progress or (lambda message: None)
-    integrators = integrators or (Integrator(),)
-    models, modal, skipped, notes = {}, {}, {}, []
     say("PRB model")
-    models["prb"] = prb.build(mechanism, hinge_model="prb")
-    modal["prb"] = prb.modal(models["prb"])
-    channel = output_channel(mechanism, models["prb"], output)
-    chosen = _decayed_mode(_first_modes(modal["prb"], modes), channel, models["prb"].port_units.get(channel, "m"),
-                           mode)  # a bad --mode fails here, before the FE
-    if mechanism.lumped is None:
-        try:
-            models["prb_compliance"] = prb.build(mechanism, hinge_model="compliance")
-            modal["prb_compliance"] = prb.modal(models["prb_compliance"])
-        except InputError as error:
-            skipped["prb_compliance"] = str(error)
-    else:
-        skipped["prb_compliance"] = "lumped description: one coordinate, no hinge compliance matrices"
+    models, modal, skipped = _prb_models(mechanism)
+    model = models["prb"]
+    channel = output_channel(mechanism, model, output)
+    excited, reason = _decayed_mode(_first_modes(modal["prb"], modes), channel, model.port_units.get(channel, "m"),
+                                    mode)  # a bad --mode fails here, before the FE
+    _prb_compliance(mechanism, models, modal, skipped)
     if not fem:
         skipped["fem"] = "FE not requested (--no-fem)"
     else:
         _run_fem(mechanism, fem_3d, fem_options or {}, modes, models, modal, skipped, say, fem_mesh,
                  fem_idealizations)
-    identification = []
-    if measured:
-        say("identification")
-        results = []
-        for item in measured:
-            found = _identify_file(item) if isinstance(item, str | bytes) or hasattr(item, "__fspath__") else item
-            identification.append(found)
-            results.append(measured_modal_result(found))
-        modal["measured"] = combine_measured(results)
-    for name in list(modal):
-        if name != "measured" and len(modal[name].frequencies) > modes:
-            modal[name] = _first_modes(modal[name], modes)
+    identification = _identify_measured(measured, modal, say)
+    modal = _trimmed(modal, modes)
     table = compare_modes(modal)
 
     say("free decays")
-    model = models["prb"]
+    notes = [f"free decay of PRB mode {excited + 1}: {reason}"]
+    if zetas is None:
+        zetas = _decay_zetas(table, modal, excited, model.damping, notes)
+    release = _release(model, modal, table, channel, excited, reason, amplitude, notes)
+    dynamics = _free_decays(model, modal, release, zetas, integrators or (Integrator(),), duration, periods)
+    assumptions = _assumptions(notes, table, modal)
+    say("energy shares and statics")
+    extras = {"energy": energy_study(models, modal), "statics": statics_study(models)}
+    return MechanismComparison(mechanism, table, dynamics, models, modal, identification, skipped, channel,
+                               assumptions, {"amplitude": release.amplitude, "zetas": list(zetas),
+                                             "mode": excited + 1, "mode_reason": reason, **extras})
+
+
+def _prb_models(mechanism) -> tuple[dict, dict, dict]:
+    """The PRB model with PRB hinges and its modes: ``(models, modal, skipped)`` to be filled by the others."""
+    from .. import prb
+
+    model = prb.build(mechanism, hinge_model="prb")
+    return {"prb": model}, {"prb": prb.modal(model)}, {}
+
+
+def _prb_compliance(mechanism, models: dict, modal: dict, skipped: dict) -> None:
+    """The PRB model with compliance-matrix hinges, or why it cannot run (lumped, a hinge without profile)."""
+    from .. import prb
+
+    if mechanism.lumped is not None:
+        skipped["prb_compliance"] = "lumped description: one coordinate, no hinge compliance matrices"
+        return
+    try:
+        models["prb_compliance"] = prb.build(mechanism, hinge_model="compliance")
+        modal["prb_compliance"] = prb.modal(models["prb_compliance"])
+    except InputError as error:
+        skipped["prb_compliance"] = str(error)
+
+
+def _identify_measured(measured, modal: dict, say) -> list:
+    """Identify each measured record (paths are identified, results taken as they are); their modes combined
+    go to ``modal["measured"]``. Returns the identification results."""
+    identification = []
+    if not measured:
+        return identification
+    say("identification")
+    results = []
+    for item in measured:
+        found = _identify_file(item) if isinstance(item, str | bytes) or hasattr(item, "__fspath__") else item
+        identification.append(found)
+        results.append(measured_modal_result(found))
+    modal["measured"] = combine_measured(results)
+    return identification
+
+
+def _trimmed(modal: dict, modes: int) -> dict:
+    """Every model's first ``modes`` modes (the measured ones all), in the same order."""
+    return {name: result if name == "measured" or len(result.frequencies) <= modes else _first_modes(result, modes)
+            for name, result in modal.items()}
+
+
+def _assumptions(notes: list, table, modal: dict) -> tuple[str, ...]:
+    """The comparison's notes, the mode table's, then each model's own assumptions, each once."""
+    return tuple(dict.fromkeys(
+        [*notes, *table.notes, *(f"{name}: {a}" for name, result in modal.items() for a in result.assumptions)]))
+
+
+def _release(model, modal: dict, table, channel: str, excited: int, reason: str, amplitude: float | None,
+             notes: list) -> _Release:
+    """The free-decay experiment on PRB mode ``excited`` read at ``channel``; the FE choice is added to
+    ``notes``."""
     unit = model.port_units.get(channel, "m")
     amplitude = amplitude if amplitude is not None else (1e-3 if unit == "rad" else 1e-4)
     row = np.asarray(model.ports[channel], dtype=float)
-    excited, reason = chosen
-    notes.append(f"free decay of PRB mode {excited + 1}: {reason}")
-    if zetas is None:
-        zetas = _decay_zetas(table, modal, excited, model.damping, notes)
     shape = np.asarray(modal["prb"].shapes)[:, excited]
     x0 = -amplitude / float(row @ shape) * shape
     fem_index, fem_reason = _fem_partner(table, excited, modal.get("fem"), channel)
@@ -254,34 +329,38 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
         notes.append(f"FE transient: {fem_reason}")
     omega_max = float(np.sqrt(np.abs(scipy.linalg.eigvals(model.K, model.M)).max()))
     shortest = 2 * np.pi / omega_max if omega_max > 0 and np.isfinite(omega_max) else None
+    return _Release(channel, unit, amplitude, row, x0, excited, reason, fem_index, fem_reason, shortest)
+
+
+def _free_decays(model, modal: dict, release: _Release, zetas, integrators, duration: float | None,
+                 periods) -> tuple[DynamicComparison, ...]:
+    """One dynamic comparison per damping ratio and integrator: closed form, integration, FE transient."""
+    r = release
     dynamics = []
     for zeta in zetas:
-        f1 = float(modal["prb"].frequencies[excited])
-        t_end = duration or free_decay_duration(f1, zeta, shortest_period=shortest)
+        f1 = float(modal["prb"].frequencies[r.mode])
+        t_end = duration or free_decay_duration(f1, zeta, shortest_period=r.shortest_period)
         C = modal_damping_matrix(model.M, model.K, zeta)
-        fem_response = None
-        if fem_index is not None:
-            fem_mode = modal["fem"]
-            phi = float(fem_mode.port_shapes[channel][fem_index])
-            f_fem = float(fem_mode.frequencies[fem_index])
-            fem_response = modal_superposition([f_fem], [zeta], [phi], [-amplitude / phi],
-                                               method=f"modal superposition of FE mode {fem_index + 1} "
-                                                      f"({f_fem:.5g} Hz), exact in time")
+        fem_response = None if r.fem_mode is None else _fem_transient(modal["fem"], r, zeta)
         for integrator in integrators:
             dynamics.append(compare_free_decay(
-                model.M, C, model.K, x0, np.zeros_like(x0), row, t_end, integrator, fem_response, periods,
-                f"{unit}/s",
-                (f"free decay of PRB mode {excited + 1} released from rest, output {channel} at {-amplitude:g} {unit}",
+                model.M, C, model.K, r.x0, np.zeros_like(r.x0), r.row, t_end, integrator, fem_response, periods,
+                f"{r.unit}/s",
+                (f"free decay of PRB mode {r.mode + 1} released from rest, output {r.channel} at "
+                 f"{-r.amplitude:g} {r.unit}",
                  f"modal damping zeta = {zeta:.6g} on every mode", f"duration {t_end:.4g} s"),
-                mode=excited + 1, mode_reason=reason,
-                fem_mode=None if fem_index is None else fem_index + 1, fem_mode_reason=fem_reason))
-    assumptions = tuple(dict.fromkeys(
-        [*notes, *table.notes, *(f"{name}: {a}" for name, result in modal.items() for a in result.assumptions)]))
-    say("energy shares and statics")
-    extras = {"energy": energy_study(models, modal), "statics": statics_study(models)}
-    return MechanismComparison(mechanism, table, tuple(dynamics), models, modal, identification, skipped,
-                               channel, assumptions, {"amplitude": amplitude, "zetas": list(zetas),
-                                                      "mode": excited + 1, "mode_reason": reason, **extras})
+                mode=r.mode + 1, mode_reason=r.reason,
+                fem_mode=None if r.fem_mode is None else r.fem_mode + 1, fem_mode_reason=r.fem_reason))
+    return tuple(dynamics)
+
+
+def _fem_transient(fem_result: ModalResult, release: _Release, zeta: float):
+    """The FE free decay: the paired FE mode released to the same output displacement, exact in time."""
+    index = release.fem_mode
+    phi = float(fem_result.port_shapes[release.channel][index])
+    f_fem = float(fem_result.frequencies[index])
+    return modal_superposition([f_fem], [zeta], [phi], [-release.amplitude / phi],
+                               method=f"modal superposition of FE mode {index + 1} ({f_fem:.5g} Hz), exact in time")
 
 
 def _mass_text(value: float, unit: str) -> str:
