@@ -28,8 +28,8 @@ from ._common import console, load_mechanism, print_json
 
 __all__ = ["parse_excitation", "read_signal", "register"]
 
-#: Most output times one run takes: the exact response keeps a few complex arrays of (state modes x samples).
-MAX_SAMPLES = 10_000_000
+#: How ``simulate_ports`` names its parameters here.
+_FLAGS = {"duration": "--duration", "samples": "--samples", "hinge_model": "--hinge-model"}
 
 _KINDS = {"step": 1, "pulse": 2, "harmonic": 2, "initial-displacement": 1, "initial-velocity": 1, "file": 1}
 
@@ -100,36 +100,6 @@ def parse_excitation(spec: str, units: dict[str, str]):
                       start=start)
 
 
-def _sampling_warnings(model, excitations, total: float, samples: int) -> list[str]:
-    """What the sampled peaks may miss: output times too sparse for the first mode or for a harmonic force."""
-    from .. import prb
-
-    dt = total / (samples - 1)
-    warnings = []
-    f1 = float(prb.modal(model, n_modes=1).frequencies[0])
-    if f1 > 0 and dt > 0.1 / f1:
-        warnings.append(f"output every {dt:.3g} s, coarser than a tenth of the first period ({1 / f1:.3g} s): the "
-                        "response is exact at the output times, but the peaks (max |x|, |v|, |a|) fall between "
-                        "them; raise --samples or shorten --duration")
-    for e in excitations:
-        if e.kind == "harmonic" and dt > 0.25 / e.frequency:
-            warnings.append(f"harmonic force at {e.frequency:g} Hz sampled every {dt:.3g} s, fewer than 4 samples "
-                            "per period: the printed peaks under-estimate the response; raise --samples")
-    return warnings
-
-
-def _summary(results: dict) -> list[dict]:
-    rows = []
-    for label, r in results.items():
-        for c in r.displacement:
-            rows.append({"model": label, "channel": c, "unit": r.units.get(c, "m"),
-                         "max_abs_displacement": float(np.abs(r.displacement[c]).max()),
-                         "max_abs_velocity": float(np.abs(r.velocity[c]).max()),
-                         "max_abs_acceleration": float(np.abs(r.acceleration[c]).max()),
-                         "final_displacement": float(r.displacement[c][-1])})
-    return rows
-
-
 def register(app: typer.Typer) -> None:
     @app.command()
     def simulate(
@@ -146,6 +116,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Time response at the ports: exact for the linear model; --nonlinear adds large rotations."""
         from .. import prb
+        from ..prb.simulation import MAX_SAMPLES, simulate_ports
 
         if hinge_model is not None and hinge_model not in ("prb", "compliance"):
             raise InputError(f"--hinge-model {hinge_model!r}: use prb or compliance")
@@ -158,82 +129,63 @@ def register(app: typer.Typer) -> None:
         mech = load_mechanism(file, hinge_model=hinge_model)
         model = prb.build(mech, hinge_model=hinge_model)
         excitations = [parse_excitation(s, model.port_units) for s in excite]
-        if duration is None:
-            f1 = float(prb.modal(model, n_modes=1).frequencies[0])
-            if not f1 > 0:
-                raise InputError("--duration is needed: the first mode has zero frequency")
-            total = 20.0 / f1
-        else:
+        total = None
+        if duration is not None:
             total = float(to_si(duration, "s", name="--duration"))
             if not total > 0:
                 raise InputError(f"--duration {duration!r}: must be > 0")
-        for spec, e in zip(excite, excitations, strict=True):
-            begin = float(e.samples[0][0]) if e.kind == "signal" else e.start
-            if not e.is_initial and begin >= total:
-                raise InputError(f"--excite {spec!r}: starts at {begin:g} s, not "
-                                 f"before the end of the simulated time ({total:.6g} s); give a longer --duration")
-        t = np.linspace(0.0, total, samples)
-        warnings = _sampling_warnings(model, excitations, total, samples)
-        if hinge_model is not None and model.hinge_model == "lumped":
-            warnings.append(f"--hinge-model {hinge_model} does not apply: a [lumped] description has no drawn "
-                            "hinges, so its lumped model was used")
-        try:
-            results = {"linear": prb.response(model, excitations, t)}
-        except MemoryError:
-            raise InputError(f"--samples {samples}: not enough memory for {samples} output times of a "
-                             f"{model.dof}-DOF model; use fewer samples") from None
-        if nonlinear:
-            results["nonlinear"] = prb.simulate_nonlinear(model, excitations, t)
-        data = {"mechanism": mech.name, "hinge_model": model.hinge_model, "duration": total,
-                "samples": samples,
-                "excitations": [e.describe(model.port_units[e.port]) for e in excitations],
-                "methods": {k: r.method for k, r in results.items()}, "channels": _summary(results),
-                "warnings": warnings}
-        if nonlinear:
-            lin, non = results["linear"], results["nonlinear"]
-            data["nonlinear_vs_linear"] = {
-                c: float(np.abs(non.displacement[c] - lin.displacement[c]).max()
-                         / max(np.abs(lin.displacement[c]).max(), 1e-300)) for c in lin.displacement}
+        result = simulate_ports(model, excitations, total, samples, nonlinear=nonlinear, hinge_model=hinge_model,
+                                names=_FLAGS, labels=[f"--excite {s!r}" for s in excite])
+        data = result.to_dict()
         if out is not None:
-            import matplotlib
-
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-
-            from ..outputs import output_folder
-
-            with output_folder(out) as staging:
-                files = []
-                for label, r in results.items():
-                    name = "response" if label == "linear" else f"response_{label}"
-                    r.to_csv(staging / f"{name}.csv")
-                    fig = r.plot()
-                    for ext in ("png", "svg"):
-                        fig.savefig(staging / f"{name}.{ext}", dpi=150)
-                    plt.close(fig)
-                    files += [f"{name}.csv", f"{name}.png", f"{name}.svg"]
-            data["files"] = [str(Path(out) / f) for f in files]
+            data["files"] = [str(Path(out) / f) for f in _write_files(result, out)]
         if json_output:
             print_json(data)
             return
-        console.print(f"[bold]{escape(mech.name)}[/bold]: {escape(', '.join(data['excitations']))}; {total:.4g} s, "
-                      f"{samples} samples", markup=True)
-        for label, method in data["methods"].items():
-            console.print(f"  {label}: {method}")
-        for warning in warnings:
-            console.print(f"  [bold]warning[/bold]: {escape(warning)}", markup=True)
-        table = Table(show_edge=False)
-        for c in ("model", "channel", "max |x|", "max |v|", "max |a|", "x(end)"):
-            table.add_column(c, justify="right")
-        for row in data["channels"]:
-            u = row["unit"]
-            table.add_row(row["model"], row["channel"], f"{row['max_abs_displacement']:.5g} {u}",
-                          f"{row['max_abs_velocity']:.5g} {u}/s", f"{row['max_abs_acceleration']:.5g} {u}/s^2",
-                          f"{row['final_displacement']:.5g} {u}")
-        console.print(table)
-        if nonlinear:
-            for c, v in data["nonlinear_vs_linear"].items():
-                console.print(f"  nonlinear vs linear at {c}: max difference {100 * v:.3g} % of the "
-                              "linear peak")
-        if out is not None:
-            console.print(f"wrote {len(data['files'])} files to {out}")
+        _render(data, out)
+
+
+def _write_files(result, out: Path) -> list[str]:
+    """Each response as CSV and figures (PNG, SVG) in the folder ``out``; the file names written."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..outputs import output_folder
+
+    with output_folder(out) as staging:
+        files = []
+        for label, r in result.results.items():
+            name = "response" if label == "linear" else f"response_{label}"
+            r.to_csv(staging / f"{name}.csv")
+            fig = r.plot()
+            for ext in ("png", "svg"):
+                fig.savefig(staging / f"{name}.{ext}", dpi=150)
+            plt.close(fig)
+            files += [f"{name}.csv", f"{name}.png", f"{name}.svg"]
+    return files
+
+
+def _render(data: dict, out: Path | None) -> None:
+    """The summary of ``flexdyn simulate`` as text: methods, warnings, the table of peaks, the differences."""
+    console.print(f"[bold]{escape(data['mechanism'])}[/bold]: {escape(', '.join(data['excitations']))}; "
+                  f"{data['duration']:.4g} s, {data['samples']} samples", markup=True)
+    for label, method in data["methods"].items():
+        console.print(f"  {label}: {method}")
+    for warning in data["warnings"]:
+        console.print(f"  [bold]warning[/bold]: {escape(warning)}", markup=True)
+    table = Table(show_edge=False)
+    for c in ("model", "channel", "max |x|", "max |v|", "max |a|", "x(end)"):
+        table.add_column(c, justify="right")
+    for row in data["channels"]:
+        u = row["unit"]
+        table.add_row(row["model"], row["channel"], f"{row['max_abs_displacement']:.5g} {u}",
+                      f"{row['max_abs_velocity']:.5g} {u}/s", f"{row['max_abs_acceleration']:.5g} {u}/s^2",
+                      f"{row['final_displacement']:.5g} {u}")
+    console.print(table)
+    for c, v in data.get("nonlinear_vs_linear", {}).items():
+        console.print(f"  nonlinear vs linear at {c}: max difference {100 * v:.3g} % of the "
+                      "linear peak")
+    if out is not None:
+        console.print(f"wrote {len(data['files'])} files to {out}")

@@ -1,0 +1,194 @@
+"""The time response at the ports of a PRB model under given excitations, with its summary: what
+``flexdyn simulate`` computes, callable from Python.
+
+:func:`simulate_ports` picks the duration (default 20 periods of the first mode), checks that every force
+starts within it, runs the exact linear response (and, on request, the large-rotation simulation), and returns
+a :class:`PortSimulation` whose ``to_dict()`` is the JSON of ``flexdyn simulate --json``.
+
+Messages name the Python parameters (``duration``, ``samples``, ``excitations[0]``); a front end passes its own
+names in ``names`` (the command line passes ``--duration``, ``--samples``, ``--excite '...'``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+
+__all__ = ["MAX_SAMPLES", "PortSimulation", "simulate_ports"]
+
+#: Most output times one run takes: the exact response keeps a few complex arrays of (state modes x samples).
+MAX_SAMPLES = 10_000_000
+
+_PYTHON_NAMES = {"duration": "duration", "samples": "samples", "hinge_model": "hinge_model"}
+
+
+@dataclass(frozen=True, eq=False)
+class PortSimulation:
+    """The responses of one model at its ports, and what they may miss.
+
+    Attributes
+    ----------
+    model : LinearModel
+    excitations : tuple of Excitation
+    duration : float
+        Simulated time, s.
+    samples : int
+        Number of output times, uniform from 0.
+    results : dict of str to TimeResponse
+        ``"linear"`` (exact), and ``"nonlinear"`` (large rotations) when requested.
+    warnings : tuple of str
+        Output times too sparse for the first mode or a harmonic force; a hinge model that does not apply.
+    """
+
+    model: Any
+    excitations: tuple
+    duration: float
+    samples: int
+    results: dict[str, Any] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+
+    def summary(self) -> list[dict]:
+        """One row per model and channel: the peaks of |x|, |v|, |a| (SI, the channel's unit) and x at the end."""
+        rows = []
+        for label, r in self.results.items():
+            for c in r.displacement:
+                rows.append({"model": label, "channel": c, "unit": r.units.get(c, "m"),
+                             "max_abs_displacement": float(np.abs(r.displacement[c]).max()),
+                             "max_abs_velocity": float(np.abs(r.velocity[c]).max()),
+                             "max_abs_acceleration": float(np.abs(r.acceleration[c]).max()),
+                             "final_displacement": float(r.displacement[c][-1])})
+        return rows
+
+    def nonlinear_vs_linear(self) -> dict[str, float]:
+        """Per channel, max |x_nonlinear - x_linear| over the linear peak (empty without a nonlinear run)."""
+        if "nonlinear" not in self.results:
+            return {}
+        lin, non = self.results["linear"], self.results["nonlinear"]
+        return {c: float(np.abs(non.displacement[c] - lin.displacement[c]).max()
+                         / max(np.abs(lin.displacement[c]).max(), 1e-300)) for c in lin.displacement}
+
+    def to_dict(self) -> dict:
+        """The documented JSON of ``flexdyn simulate --json`` (without ``files``, which the command adds)."""
+        model = self.model
+        data = {"mechanism": model.mechanism.name, "hinge_model": model.hinge_model, "duration": self.duration,
+                "samples": self.samples,
+                "excitations": [e.describe(model.port_units[e.port]) for e in self.excitations],
+                "methods": {k: r.method for k, r in self.results.items()}, "channels": self.summary(),
+                "warnings": list(self.warnings)}
+        if "nonlinear" in self.results:
+            data["nonlinear_vs_linear"] = self.nonlinear_vs_linear()
+        return data
+
+
+def _named(label: str, value) -> str:
+    """``--flag value`` for a command-line flag, ``name=value`` for a Python parameter."""
+    return f"{label} {value}" if label.startswith("-") else f"{label}={value!r}"
+
+
+def default_duration(model, name: str = "duration") -> float:
+    """20 periods of the first mode, s; ``name`` is how the caller calls the duration in the message."""
+    from .modal import modal
+
+    f1 = float(modal(model, n_modes=1).frequencies[0])
+    if not f1 > 0:
+        raise InputError(f"{name} is needed: the first mode has zero frequency")
+    return 20.0 / f1
+
+
+def _sampling_warnings(model, excitations, total: float, samples: int, names: dict) -> list[str]:
+    """What the sampled peaks may miss: output times too sparse for the first mode or for a harmonic force."""
+    from .modal import modal
+
+    dt = total / (samples - 1)
+    warnings = []
+    f1 = float(modal(model, n_modes=1).frequencies[0])
+    if f1 > 0 and dt > 0.1 / f1:
+        warnings.append(f"output every {dt:.3g} s, coarser than a tenth of the first period ({1 / f1:.3g} s): the "
+                        "response is exact at the output times, but the peaks (max |x|, |v|, |a|) fall between "
+                        f"them; raise {names['samples']} or shorten {names['duration']}")
+    for e in excitations:
+        if e.kind == "harmonic" and dt > 0.25 / e.frequency:
+            warnings.append(f"harmonic force at {e.frequency:g} Hz sampled every {dt:.3g} s, fewer than 4 samples "
+                            f"per period: the printed peaks under-estimate the response; raise {names['samples']}")
+    return warnings
+
+
+def _check(model, excitations, duration, samples: int, names: dict, labels) -> float:
+    """The simulated time, s, once ``samples`` and every excitation's start are checked against it."""
+    if samples < 2:
+        raise InputError(f"{_named(names['samples'], samples)}: need at least 2")
+    if samples > MAX_SAMPLES:
+        raise InputError(f"{_named(names['samples'], samples)}: at most {MAX_SAMPLES} in one run (memory); "
+                         f"simulate a shorter {names['duration']} or fewer samples")
+    if duration is None:
+        total = default_duration(model, names["duration"])
+    else:
+        total = float(duration)
+        if not total > 0:
+            raise InputError(f"{_named(names['duration'], duration)}: must be > 0")
+    for label, e in zip(labels, excitations, strict=True):
+        begin = float(e.samples[0][0]) if e.kind == "signal" else e.start
+        if not e.is_initial and begin >= total:
+            raise InputError(f"{label}: starts at {begin:g} s, not before the end of the simulated time "
+                             f"({total:.6g} s); give a longer {names['duration']}")
+    return total
+
+
+def simulate_ports(model, excitations, duration: float | None = None, samples: int = 4001, *,
+                   nonlinear: bool = False, hinge_model: str | None = None,
+                   names: dict[str, str] | None = None, labels=None) -> PortSimulation:
+    """The time response of ``model`` at its ports: exact for the linear model, optionally with large rotations.
+
+    Parameters
+    ----------
+    model : LinearModel
+        From :func:`flexdyn.prb.build`.
+    excitations : sequence of Excitation
+    duration : float, optional
+        Simulated time, s (default 20 periods of the first mode).
+    samples : int
+        Number of output times, uniform from 0 (2 to :data:`MAX_SAMPLES`).
+    nonlinear : bool
+        Also run the large-rotation PRB simulation (:func:`flexdyn.prb.simulate_nonlinear`).
+    hinge_model : str, optional
+        The hinge model asked for when ``model`` was built: a warning says when it does not apply (a lumped
+        description has no drawn hinges).
+    names : dict of str to str, optional
+        How the caller calls ``duration``, ``samples`` and ``hinge_model`` in messages (default: those names).
+    labels : sequence of str, optional
+        How the caller calls each excitation in messages (default ``excitations[i]``).
+
+    Returns
+    -------
+    PortSimulation
+
+    Raises
+    ------
+    InputError
+        ``samples`` out of range, ``duration`` not positive (or not given with a zero first frequency), a force
+        starting after the simulated time, not enough memory for the output times.
+    """
+    from .nonlinear import simulate_nonlinear
+    from .response import response
+
+    names = {**_PYTHON_NAMES, **(names or {})}
+    excitations = tuple(excitations)
+    labels = labels if labels is not None else [f"excitations[{k}]" for k in range(len(excitations))]
+    total = _check(model, excitations, duration, samples, names, labels)
+    t = np.linspace(0.0, total, samples)
+    warnings = _sampling_warnings(model, excitations, total, samples, names)
+    if hinge_model is not None and model.hinge_model == "lumped":
+        warnings.append(f"{_named(names['hinge_model'], hinge_model)} does not apply: a [lumped] description has "
+                        "no drawn hinges, so its lumped model was used")
+    try:
+        results = {"linear": response(model, list(excitations), t)}
+    except MemoryError:
+        raise InputError(f"{_named(names['samples'], samples)}: not enough memory for {samples} output times of a "
+                         f"{model.dof}-DOF model; use fewer samples") from None
+    if nonlinear:
+        results["nonlinear"] = simulate_nonlinear(model, list(excitations), t)
+    return PortSimulation(model, excitations, total, samples, results, tuple(warnings))
