@@ -25,7 +25,7 @@ through the same processing.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.signal import butter, sosfiltfilt, sosfreqz
@@ -256,19 +256,93 @@ def _add_from_residual(y, dt, fit, is_nuisance, band, duration, max_added=6):
 
 
 # --------------------------------------------------------------------------------------------- NLS / pencil
-def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_energy=1e-4):
-    duration = y.size * dt
+@dataclass(frozen=True)
+class _FitInput:
+    """What a multi-mode fit takes: the samples, their interval (s), the time from the segment start to the first
+    of them (s) and the factor from the residual noise to the white-noise level of the full band."""
+
+    y: np.ndarray
+    dt: float
+    shift: float
+    white_factor: float
+
+
+@dataclass(frozen=True)
+class _FitOptions:
+    """What is asked of a multi-mode fit: the estimator, the band-pass, the number of modes (``None``: the BIC
+    chooses) and the share of the top energy below which a fitted mode is not reported."""
+
+    method: str
+    band: _Band | None
+    n_modes: int | None
+    min_relative_energy: float = 1e-4
+
+
+@dataclass(frozen=True)
+class _Terms:
+    """A fitted sum of damped sinusoids: poles, cosine and sine amplitudes, offset, residual, which are nuisance."""
+
+    sigma: np.ndarray
+    omega: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    offset: float
+    residual: np.ndarray
+    iterations: int
+    is_nuisance: np.ndarray
+
+
+@dataclass(frozen=True)
+class _Fit:
+    """What an estimator gives the result, in units of the prepared segment (``offset`` ``None``: none fitted)."""
+
+    modes: list
+    dropped: list
+    residual_std: float
+    noise_std: float
+    offset: float | None
+    criterion: str
+    warnings: list
+    details: dict
+
+
+def _multi_mode(data: _FitInput, options: _FitOptions) -> _Fit:
+    """Pencil start, candidate screening, joint fit (model order by BIC unless given), then the modes reported."""
+    duration = data.y.size * data.dt
     warnings = []
+    pencil = _pencil_start(data.y, data.dt, options)
+    keep, nuisance, dropped = _candidates(pencil, duration, data.dt, options)
+    index = list(keep) + list(nuisance)
+    sigma, omega = pencil.sigma[index], pencil.omega[index]
+    is_nuisance = np.array([False] * len(keep) + [True] * len(nuisance))
+    if options.method == "pencil":
+        terms, note = _linear_terms(data.y, data.dt, sigma, omega, is_nuisance), ""
+    else:
+        terms, note = _nls_terms(data.y, data.dt, sigma, omega, is_nuisance, options, dropped, warnings)
+    return _report(terms, data, options, dropped, pencil.criterion + note, warnings)
+
+
+def _pencil_start(y, dt, options: _FitOptions):
+    """The matrix pencil: the estimator itself for ``pencil``, only a start for the fit otherwise."""
     peaks = spectral_peaks(y, dt)
     f_max = float(np.max(peaks.frequency)) * 1.3 if peaks.frequency.size else None
-    order = None if n_modes is None else 2 * n_modes + 1
-    if method == "pencil":
+    order = None if options.n_modes is None else 2 * options.n_modes + 1
+    if options.method == "pencil":
         # the estimator itself: a long pencil (L near N/3 is the statistically efficient choice)
-        pencil = matrix_pencil(y, dt, order=order, f_max=f_max, max_lag=500, max_rows=20000)
-    else:
-        # only a start for the fit: a short pencil is enough and cheap
-        pencil = matrix_pencil(y, dt, order=order, f_max=f_max, max_lag=120, max_rows=8000)
-    criterion = pencil.criterion
+        return matrix_pencil(y, dt, order=order, f_max=f_max, max_lag=500, max_rows=20000)
+    # only a start for the fit: a short pencil is enough and cheap
+    return matrix_pencil(y, dt, order=order, f_max=f_max, max_lag=120, max_rows=8000)
+
+
+def _drop_pole(pencil, k, reason, **kwargs) -> DroppedMode:
+    f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
+    return DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])), reason, **kwargs)
+
+
+def _candidates(pencil, duration, dt, options: _FitOptions):
+    """(kept, nuisance, dropped) pencil poles: screened, at most ``n_modes`` kept, out-of-band terms only when they
+    carry energy that leaks into the band, at most :data:`MAX_CANDIDATES` in all (the strongest)."""
+    band, n_modes = options.band, options.n_modes
     keep, nuisance, dropped = _screen(pencil.sigma, pencil.omega, pencil.amplitude, duration, dt, band)
     if not keep:
         where = f"band {band.band[0]:g}-{band.band[1]:g} Hz" if band else "full band"
@@ -276,82 +350,95 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
     energy = _energy(np.abs(pencil.amplitude), pencil.sigma, duration)
     if n_modes is not None and len(keep) > n_modes:
         keep = sorted(keep, key=lambda k: -energy[k])
-        for k in keep[n_modes:]:
-            f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
-            amp = float(abs(pencil.amplitude[k]))
-            dropped.append(DroppedMode(float(f), float(z), amp, f"beyond --modes {n_modes}"))
+        dropped.extend(_drop_pole(pencil, k, f"beyond --modes {n_modes}") for k in keep[n_modes:])
         keep = keep[:n_modes]
     # out-of-band terms only matter when they carry energy that leaks into the band
     top = max(energy[k] for k in keep)
-    for k in [k for k in nuisance if energy[k] < 1e-3 * top]:
-        f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
-        dropped.append(DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])), "outside --band",
-                                   category="out-of-band"))
+    dropped.extend(_drop_pole(pencil, k, "outside --band", category="out-of-band")
+                   for k in [k for k in nuisance if energy[k] < 1e-3 * top])
     nuisance = [k for k in nuisance if energy[k] >= 1e-3 * top]
     if len(keep) + len(nuisance) > MAX_CANDIDATES:
         ranked = sorted(list(keep) + list(nuisance), key=lambda k: -energy[k])
-        for k in ranked[MAX_CANDIDATES:]:
-            f, z = modal_from_pole(pencil.sigma[k], pencil.omega[k])
-            dropped.append(DroppedMode(float(f), float(z), float(abs(pencil.amplitude[k])),
-                                       f"weakest beyond the {MAX_CANDIDATES} candidates a fit takes"))
+        dropped.extend(_drop_pole(pencil, k, f"weakest beyond the {MAX_CANDIDATES} candidates a fit takes")
+                       for k in ranked[MAX_CANDIDATES:])
         chosen = set(ranked[:MAX_CANDIDATES])
         keep = [k for k in keep if k in chosen]
         nuisance = [k for k in nuisance if k in chosen]
-    index = list(keep) + list(nuisance)
-    sigma, omega = pencil.sigma[index], pencil.omega[index]
-    is_nuisance = np.array([False] * len(keep) + [True] * len(nuisance))
-    t = np.arange(y.size) * dt
-    if method == "pencil":
-        coefficients, residual = _linear_amplitudes(y, dt, sigma, omega)
-        a, b = coefficients[0:-1:2], coefficients[1:-1:2]
-        offset = float(coefficients[-1])
-        iterations = 0
-    else:
-        for _ in range(6):
-            fit = varpro_fit(y, dt, sigma, omega, offset=True)
-            if not fit.converged:
-                warnings.append(f"nls: {fit.message}")
-            sigma, omega = fit.sigma, fit.omega
-            bad = [k for k in range(len(sigma)) if sigma[k] <= 0 or modal_from_pole(sigma[k], omega[k])[1] > MAX_ZETA]
-            # non-decaying modes go first; the BIC is only meaningful among physical ones
-            failing = [] if (n_modes is not None or bad) else _bic_prune(y, dt, sigma, omega, protected=set())
-            remove = sorted(set(bad) | {k for k, _ in failing})
-            if not remove:
-                break
-            for k in remove:
-                f, z = modal_from_pole(sigma[k], omega[k])
-                amp = float(np.hypot(fit.a[k], fit.b[k]))
-                if is_nuisance[k]:
-                    continue
-                reason = (
-                    "not decaying after the fit"
-                    if sigma[k] <= 0
-                    else f"damping ratio above {MAX_ZETA} after the fit"
-                    if k in bad
-                    else "not significant: removing it does not raise the BIC"
-                )
-                dropped.append(DroppedMode(float(f), float(z), amp, reason))
-            mask = np.ones(len(sigma), dtype=bool)
-            mask[remove] = False
-            sigma, omega, is_nuisance = sigma[mask], omega[mask], is_nuisance[mask]
-            if not np.any(~is_nuisance):
-                raise InputError(f"no decay: no significant decaying mode in the record: {refusal_reasons(dropped)}")
-        else:
-            fit = varpro_fit(y, dt, sigma, omega, offset=True)
-            sigma, omega = fit.sigma, fit.omega
-        if n_modes is None and len(sigma) <= 10 and y.size <= LONG_RECORD:
-            fit, is_nuisance, added = _add_from_residual(y, dt, fit, is_nuisance, band, duration)
-            if added:
-                criterion += f"; {added} weak mode(s) added from residual spectrum peaks (kept as they lower the BIC)"
-        elif n_modes is None and y.size > LONG_RECORD:
-            criterion += f"; residual search for weak modes skipped (record longer than {LONG_RECORD} samples)"
+    return keep, nuisance, dropped
+
+
+def _linear_terms(y, dt, sigma, omega, is_nuisance) -> _Terms:
+    """The pencil's poles with their amplitudes and offset by linear least squares."""
+    coefficients, residual = _linear_amplitudes(y, dt, sigma, omega)
+    a, b = coefficients[0:-1:2], coefficients[1:-1:2]
+    return _Terms(sigma, omega, a, b, float(coefficients[-1]), residual, 0, is_nuisance)
+
+
+def _nls_terms(y, dt, sigma, omega, is_nuisance, options: _FitOptions, dropped, warnings):
+    """(terms, note on the model order): the pruned joint fit, then weak modes added from the residual."""
+    fit, is_nuisance = _pruned_fit(y, dt, sigma, omega, is_nuisance, options.n_modes, dropped, warnings)
+    note = ""
+    if options.n_modes is None and len(fit.sigma) <= 10 and y.size <= LONG_RECORD:
+        fit, is_nuisance, added = _add_from_residual(y, dt, fit, is_nuisance, options.band, y.size * dt)
+        if added:
+            note = f"; {added} weak mode(s) added from residual spectrum peaks (kept as they lower the BIC)"
+    elif options.n_modes is None and y.size > LONG_RECORD:
+        note = f"; residual search for weak modes skipped (record longer than {LONG_RECORD} samples)"
+    return _Terms(fit.sigma, fit.omega, fit.a, fit.b, fit.offset, fit.residual, fit.iterations, is_nuisance), note
+
+
+def _pruned_fit(y, dt, sigma, omega, is_nuisance, n_modes, dropped, warnings):
+    """(fit, is_nuisance): fit jointly, remove the non-physical terms (then, by the BIC, the insignificant ones)
+    and fit again, at most 6 rounds."""
+    for _ in range(6):
+        fit = varpro_fit(y, dt, sigma, omega, offset=True)
+        if not fit.converged:
+            warnings.append(f"nls: {fit.message}")
         sigma, omega = fit.sigma, fit.omega
-        a, b, offset, residual, iterations = fit.a, fit.b, fit.offset, fit.residual, fit.iterations
-    p = 4 * len(sigma) + 1
-    residual_std = float(np.sqrt(residual @ residual / max(y.size - p, 1)))
-    noise_std = residual_std * white_factor
-    gain = np.ones(len(sigma)) if band is None else band.gain(omega / (2 * np.pi))
-    modes = _modes_from_fit(t, sigma, omega, a, b, noise_std, gain, shift)
+        bad = [k for k in range(len(sigma)) if sigma[k] <= 0 or modal_from_pole(sigma[k], omega[k])[1] > MAX_ZETA]
+        # non-decaying modes go first; the BIC is only meaningful among physical ones
+        failing = [] if (n_modes is not None or bad) else _bic_prune(y, dt, sigma, omega, protected=set())
+        remove = sorted(set(bad) | {k for k, _ in failing})
+        if not remove:
+            return fit, is_nuisance
+        dropped.extend(_removed(fit, remove, bad, is_nuisance))
+        mask = np.ones(len(sigma), dtype=bool)
+        mask[remove] = False
+        sigma, omega, is_nuisance = sigma[mask], omega[mask], is_nuisance[mask]
+        if not np.any(~is_nuisance):
+            raise InputError(f"no decay: no significant decaying mode in the record: {refusal_reasons(dropped)}")
+    return varpro_fit(y, dt, sigma, omega, offset=True), is_nuisance
+
+
+def _removed(fit, remove, bad, is_nuisance) -> list:
+    """The dropped-mode entries for the terms removed from a fit (nuisance terms are not listed)."""
+    entries = []
+    for k in remove:
+        f, z = modal_from_pole(fit.sigma[k], fit.omega[k])
+        amp = float(np.hypot(fit.a[k], fit.b[k]))
+        if is_nuisance[k]:
+            continue
+        reason = (
+            "not decaying after the fit"
+            if fit.sigma[k] <= 0
+            else f"damping ratio above {MAX_ZETA} after the fit"
+            if k in bad
+            else "not significant: removing it does not raise the BIC"
+        )
+        entries.append(DroppedMode(float(f), float(z), amp, reason))
+    return entries
+
+
+def _report(terms: _Terms, data: _FitInput, options: _FitOptions, dropped, criterion, warnings) -> _Fit:
+    """Noise levels, the modes with their CRLB, and which of them are reported (in band, above the energy share)."""
+    y, band = data.y, options.band
+    p = 4 * len(terms.sigma) + 1
+    residual_std = float(np.sqrt(terms.residual @ terms.residual / max(y.size - p, 1)))
+    noise_std = residual_std * data.white_factor
+    gain = np.ones(len(terms.sigma)) if band is None else band.gain(terms.omega / (2 * np.pi))
+    t = np.arange(y.size) * data.dt
+    modes = _modes_from_fit(t, terms.sigma, terms.omega, terms.a, terms.b, noise_std, gain, data.shift)
+    is_nuisance = terms.is_nuisance
     if band is not None:
         # the fit moves poles: a term started in the band can end outside it (and is then not reported either)
         is_nuisance = is_nuisance | ~band.contains(np.array([m.frequency for m in modes]))
@@ -363,8 +450,22 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
         dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
                                    "outside --band: fitted jointly as a nuisance mode, not reported",
                                    category="out-of-band fitted"))
-    # Real structures are not exactly sums of damped sinusoids; at high SNR the BIC keeps small terms that model
-    # that mismatch. They stay in the fit but are reported only above a stated share of the top energy.
+    reported = _above_energy_share(modes, is_nuisance, y.size * data.dt, options.min_relative_energy, dropped)
+    n_modes = options.n_modes
+    criterion = (
+        f"pencil start: {criterion}; " + ("modes kept by BIC (N ln RSS + 4 ln N per mode)" if n_modes is None
+                                          else f"{n_modes} modes given")
+    )
+    return _Fit(reported, dropped, residual_std, noise_std, terms.offset, criterion, warnings,
+                {"iterations": terms.iterations})
+
+
+def _above_energy_share(modes, is_nuisance, duration, min_relative_energy, dropped) -> list:
+    """The modes reported, by frequency: in band and above ``min_relative_energy`` of the top decay energy.
+
+    Real structures are not exactly sums of damped sinusoids; at high SNR the BIC keeps small terms that model
+    that mismatch. They stay in the fit but are reported only above a stated share of the top energy.
+    """
     energies = np.array([_energy(m.amplitude, m.decay_rate, duration) for m in modes])
     top = max(energies[k] for k in range(len(modes)) if not is_nuisance[k])
     hidden = is_nuisance.copy()
@@ -376,12 +477,7 @@ def _multi_mode(y, dt, method, band, n_modes, shift, white_factor, min_relative_
                                        f"not reported"))
     reported = [m for k, m in enumerate(modes) if not hidden[k]]
     reported.sort(key=lambda m: m.frequency)
-    criterion = (
-        f"pencil start: {criterion}; " + ("modes kept by BIC (N ln RSS + 4 ln N per mode)" if n_modes is None
-                                          else f"{n_modes} modes given")
-    )
-    return reported, dropped, residual_std, noise_std, offset, criterion, warnings, {"iterations": iterations}
-
+    return reported
 
 # --------------------------------------------------------------------------------------------- single mode
 def _run_single(method, y, dt, frequency, noise_std, band):
@@ -396,10 +492,71 @@ def _run_single(method, y, dt, frequency, noise_std, band):
     return half_power(y, dt, frequency, band=None if band is None else band.band)
 
 
-def _single_mode(y_raw, dt, method, band, bootstrap, seed, assumptions):
+@dataclass(frozen=True)
+class _Survey:
+    """The modes present (frequency in Hz, damping ratio, decay energy) and the raw record's white-noise level."""
+
+    frequency: np.ndarray
+    damping_ratio: np.ndarray
+    energy: np.ndarray
+    white: float
+
+    @property
+    def strongest(self) -> int:
+        return int(np.argmax(self.energy))
+
+
+@dataclass(frozen=True)
+class _SingleProcessing:
+    """One single-mode estimate of the mode at ``f0``: the optional band-pass, then the estimator."""
+
+    method: str
+    dt: float
+    f0: float
+    white: float
+    band: _Band | None
+
+    def __call__(self, y):
+        z = y if self.band is None else self.band.apply(y)
+        noise = self.white if self.band is None else self.white / self.band.white_factor
+        return _run_single(self.method, z, self.dt, self.f0, noise, self.band)
+
+
+def _single_mode(y_raw, dt, method, band, bootstrap, seed, assumptions) -> _Fit:
     """Run a single-mode estimator on the strongest mode, with a parametric bootstrap for its scatter."""
+    criterion = "single mode: the strongest spectral peak" + (" in the band" if band else "")
+    survey = _survey(y_raw, dt, band)
+    strongest = survey.strongest
+    f0 = float(survey.frequency[strongest])
+    if band is None and method != "logdec-paper":
+        band = _isolating_band(method, f0, np.delete(survey.frequency, strongest), dt, y_raw.size, assumptions)
+    process = _SingleProcessing(method, dt, f0, survey.white, band)
+    estimate = process(y_raw)
+    clean, amplitude, phase = _clean_decay(estimate, band, y_raw.size, dt)
+    f_std, z_std, a_std, n_replicates = _bootstrap_std(process, clean, survey.white, bootstrap, seed)
+    mode = IdentifiedMode(
+        frequency=estimate.frequency,
+        damping_ratio=estimate.damping_ratio,
+        frequency_std=f_std,
+        damping_ratio_std=z_std,
+        amplitude=float(amplitude),
+        phase=float(phase),
+        amplitude_std=a_std,
+        uncertainty=f"bootstrap({n_replicates})",
+    )
+    dropped = [
+        DroppedMode(float(f), float(z), float("nan"), f"{method} is a single-mode estimator: not analysed")
+        for k, (f, z) in enumerate(zip(survey.frequency, survey.damping_ratio, strict=True))
+        if k != strongest
+    ]
+    residual = y_raw - clean
+    return _Fit([mode], dropped, float(np.std(residual)), survey.white, None, criterion, list(estimate.warnings),
+                estimate.details)
+
+
+def _survey(y_raw, dt, band) -> _Survey:
+    """The modes present: matrix-pencil poles that are decaying, resonant and carry >= 1 % of the top energy."""
     duration = y_raw.size * dt
-    # the modes present: matrix-pencil poles that are decaying, resonant and carry >= 1 % of the top energy
     survey = matrix_pencil(y_raw, dt, max_lag=120, max_rows=4000)
     white = survey.noise_std  # white-noise level of the raw record (median singular value)
     if band is not None:
@@ -413,46 +570,51 @@ def _single_mode(y_raw, dt, method, band, bootstrap, seed, assumptions):
         survey_f, survey_z, energy = survey_f[significant], survey_z[significant], energy[significant]
     if survey_f.size == 0:
         raise InputError("no decaying mode stands above the noise; no decay to analyse")
-    strongest = int(np.argmax(energy))
-    f0 = float(survey_f[strongest])
-    if band is None and method != "logdec-paper":
-        # isolate the mode (half-way to its neighbours) and, alone or not, cut the wide-band noise that biases
-        # every peak upwards: at most a low-pass at 3 f0
-        others = np.delete(survey_f, strongest)
-        gap = float(np.min(np.abs(others - f0))) if others.size else np.inf
-        lo, hi = max(f0 - gap / 2, 0.0), min(f0 + gap / 2, 3.0 * f0)
-        if lo < 0.5 * f0:
-            lo = 0.0
-        try:
-            band = _Band((lo, hi), dt, y_raw.size)
-            assumptions.append(
-                f"{method}: mode at {f0:.4g} Hz isolated by a band-pass {lo:.4g}-{hi:.4g} Hz (half-way to the "
-                f"neighbouring modes, at most 3 f0); the first and last {band.skip} samples left out"
-            )
-        except InputError:
-            assumptions.append(f"{method}: other modes present and too close to isolate; raw trace used")
-            band = None
+    return _Survey(survey_f, survey_z, energy, white)
 
-    def process(y):
-        z = y if band is None else band.apply(y)
-        noise = white if band is None else white / band.white_factor
-        return _run_single(method, z, dt, f0, noise, band), z
 
-    estimate, _ = process(y_raw)
+def _isolating_band(method, f0, others, dt, size, assumptions):
+    """A band-pass half-way to the neighbouring modes and at most up to 3 f0, or ``None`` when they are too close.
+
+    It isolates the mode and, alone or not, cuts the wide-band noise that biases every peak upwards.
+    """
+    gap = float(np.min(np.abs(others - f0))) if others.size else np.inf
+    lo, hi = max(f0 - gap / 2, 0.0), min(f0 + gap / 2, 3.0 * f0)
+    if lo < 0.5 * f0:
+        lo = 0.0
+    try:
+        band = _Band((lo, hi), dt, size)
+    except InputError:
+        assumptions.append(f"{method}: other modes present and too close to isolate; raw trace used")
+        return None
+    assumptions.append(
+        f"{method}: mode at {f0:.4g} Hz isolated by a band-pass {lo:.4g}-{hi:.4g} Hz (half-way to the "
+        f"neighbouring modes, at most 3 f0); the first and last {band.skip} samples left out"
+    )
+    return band
+
+
+def _clean_decay(estimate, band, size, dt):
+    """(samples, amplitude, phase) of the estimate as a noise-free decay from the onset (the bootstrap's truth)."""
     shift = 0.0 if band is None else band.skip * dt
-    # bootstrap: the estimate as truth, white noise at the measured level, same processing
-    rng = np.random.default_rng(seed)
-    t = np.arange(y_raw.size) * dt
+    t = np.arange(size) * dt
     omega = 2 * np.pi * estimate.frequency
     sigma = estimate.damping_ratio * omega / np.sqrt(max(1 - estimate.damping_ratio**2, 1e-12))
     gain = 1.0 if band is None else float(band.gain(estimate.frequency))
     amplitude = estimate.amplitude * np.exp(sigma * shift) / gain
     phase = estimate.phase if np.isfinite(estimate.phase) else 0.0
     clean = amplitude * np.exp(-sigma * t) * np.cos(omega * t + phase)
+    return clean, amplitude, phase
+
+
+def _bootstrap_std(process, clean, white, bootstrap, seed):
+    """(frequency, damping ratio, amplitude std, replicates): the estimate as truth, white noise at the measured
+    level, same processing; ``nan`` when fewer than half the replicates (at least 3) give an estimate."""
+    rng = np.random.default_rng(seed)
     replicates = []
     for _ in range(bootstrap):
         try:
-            replicates.append(process(clean + white * rng.standard_normal(t.size))[0])
+            replicates.append(process(clean + white * rng.standard_normal(clean.size)))
         except InputError:
             continue
     if len(replicates) >= max(3, bootstrap // 2):
@@ -461,24 +623,7 @@ def _single_mode(y_raw, dt, method, band, bootstrap, seed, assumptions):
         a_std = float(np.std([r.amplitude for r in replicates], ddof=1))
     else:
         f_std = z_std = a_std = float("nan")
-    mode = IdentifiedMode(
-        frequency=estimate.frequency,
-        damping_ratio=estimate.damping_ratio,
-        frequency_std=f_std,
-        damping_ratio_std=z_std,
-        amplitude=float(amplitude),
-        phase=float(phase),
-        amplitude_std=a_std,
-        uncertainty=f"bootstrap({len(replicates)})",
-    )
-    dropped = [
-        DroppedMode(float(f), float(z), float("nan"), f"{method} is a single-mode estimator: not analysed")
-        for k, (f, z) in enumerate(zip(survey_f, survey_z, strict=True))
-        if k != strongest
-    ]
-    residual = y_raw - clean
-    return [mode], dropped, float(np.std(residual)), white, list(estimate.warnings), estimate.details, duration
-
+    return f_std, z_std, a_std, len(replicates)
 
 def _scaled_details(details: dict, scale: float) -> dict:
     """An estimator's details with its sample values (``peak_values``) back in the record's unit."""
@@ -546,9 +691,29 @@ def identify(
     # Every matrix here is small or tall and thin: BLAS threads do not speed it up, and on a busy machine they
     # contend and make it several times slower (a 251 x 251 eigh: 0.9 s threaded on a loaded 2-core machine, 17 ms
     # on one thread).
+    request = _Request(method=method, band=band, modes=modes, detrend=detrend, trim=trim, bootstrap=bootstrap,
+                       seed=seed, min_relative_energy=min_relative_energy, onset_uncertainty=onset_uncertainty)
     with threadpool_limits(limits=1, user_api="blas"):
-        return _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed,
-                         min_relative_energy, force, onset_uncertainty)
+        return _identify(data, dt, quantity, force, request)
+
+
+@dataclass(frozen=True)
+class _Request:
+    """The options of :func:`identify` that the identification of a record takes (see there)."""
+
+    method: str
+    band: tuple[float, float] | None
+    modes: int | None
+    detrend: str
+    trim: bool
+    bootstrap: int
+    seed: int
+    min_relative_energy: float
+    onset_uncertainty: bool
+
+    @property
+    def method_used(self) -> str:
+        return "nls" if self.method == "auto" else self.method
 
 
 def _sample_interval(dt) -> float:
@@ -564,8 +729,9 @@ def _sample_interval(dt) -> float:
     return value
 
 
-def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap, seed, min_relative_energy, force,
-              onset_uncertainty):
+def _identify(data, dt, quantity, force, request: _Request) -> IdentificationResult:
+    """Check the options, read the data as a record and identify it; errors name the record."""
+    method, modes = request.method, request.modes
     if method not in METHODS:
         raise InputError(f"--method {method!r}: must be one of {', '.join(METHODS)}")
     if modes is not None and not 1 <= modes <= MAX_CANDIDATES:
@@ -584,8 +750,7 @@ def _identify(data, dt, method, band, modes, quantity, detrend, trim, bootstrap,
         record = record_from_array(data, dt=None if (two_d and dt is None) else _sample_interval(dt), force=force,
                                    quantity=quantity, source="identify")
     try:
-        return _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy,
-                                onset_uncertainty)
+        return _identify_record(record, request)
     except InputError as error:
         # the estimators do not know the file: name it, so that a batch of records says which one failed
         if str(error).startswith(record.name):
@@ -602,6 +767,11 @@ def _fit_input(y, dt, band_filter):
             band_filter.decimated_white_factor)
 
 
+def _fit_data(y, dt, band_filter) -> _FitInput:
+    """:func:`_fit_input` as a :class:`_FitInput`."""
+    return _FitInput(*_fit_input(y, dt, band_filter))
+
+
 def onset_shift(modes, dt: float) -> int:
     """Samples by which the onset is moved either way for the onset uncertainty: a quarter period of the
     highest reported mode, at least :data:`MIN_ONSET_SHIFT` (an impact's pulse lasts about a period of the highest
@@ -610,13 +780,13 @@ def onset_shift(modes, dt: float) -> int:
     return max(MIN_ONSET_SHIFT, round(ONSET_FRACTION / (highest * dt)))
 
 
-def _refit(record, detrend, band, method, n_modes, min_relative_energy, shift_samples):
+def _refit(record, request: _Request, shift_samples):
     """The modes reported when the whole identification (pencil start, model order, fit, CRLB) is run again with
     the onset moved by ``shift_samples``."""
-    prepared = prepare(record, detrend=detrend, trim=False, onset_shift=shift_samples)
-    band_filter = None if band is None else _Band(band, prepared.dt, prepared.segment.size)
-    y, dt, shift, white_factor = _fit_input(prepared.segment, prepared.dt, band_filter)
-    return _multi_mode(y, dt, method, band_filter, n_modes, shift, white_factor, min_relative_energy)[0]
+    prepared = prepare(record, detrend=request.detrend, trim=False, onset_shift=shift_samples)
+    band_filter = None if request.band is None else _Band(request.band, prepared.dt, prepared.segment.size)
+    options = _FitOptions(request.method_used, band_filter, request.modes, request.min_relative_energy)
+    return _multi_mode(_fit_data(prepared.segment, prepared.dt, band_filter), options).modes
 
 
 def _match(modes, others) -> list:
@@ -652,13 +822,13 @@ def _excess_spread(values, stds) -> float:
     return float(np.sqrt(max(float(np.var(values, ddof=1)) - expected, 0.0)))
 
 
-def _with_onset_uncertainty(modes, record, options, dt, assumptions, warnings):
+def _with_onset_uncertainty(modes, record, request: _Request, dt, assumptions, warnings):
     """The reported modes with their onset uncertainty added in quadrature to the CRLB (see ``identify``)."""
     q = onset_shift(modes, dt)
     runs = []
     for k in (-q, q):
         try:
-            runs.append(_match(modes, _refit(record, *options, k)))
+            runs.append(_match(modes, _refit(record, request, k)))
         except (InputError, np.linalg.LinAlgError):
             # too few samples left, no mode, or a singular fit (two trial modes met): no estimate at that shift
             continue
@@ -708,15 +878,13 @@ def _check_decay(method_used, modes_found, record, band_filter, dt, warnings):
                 )
 
 
-def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed, min_relative_energy,
-                     onset_uncertainty=True):
-    method_used = "nls" if method == "auto" else method
+def _identify_record(record, request: _Request) -> IdentificationResult:
+    """Prepare the record, band-pass it if asked, run the estimator, check the decay, add the onset uncertainty."""
+    method_used = request.method_used
     # Model fits use every sample after the onset (noise-only samples cost time, not accuracy); the
     # peak- and envelope-based estimators need the record cut at the noise floor.
-    cut = trim and method_used in SINGLE_MODE and method_used != "half-power"
-    prepared = prepare(record, detrend=detrend, trim=cut)
-    y = prepared.segment  # of order one (divided by prepared.scale); amplitudes are scaled back below
-    scale = prepared.scale
+    cut = request.trim and method_used in SINGLE_MODE and method_used != "half-power"
+    prepared = prepare(record, detrend=request.detrend, trim=cut)
     dt = prepared.dt
     assumptions = [
         *record.assumptions,
@@ -725,61 +893,75 @@ def _identify_record(record, method, band, modes, detrend, trim, bootstrap, seed
         "frequency: damped natural frequency f_d; natural_frequency = f_d / sqrt(1 - zeta^2)",
     ]
     warnings = list(prepared.warnings)
-    band_filter = None
-    if band is not None:
-        band_filter = _Band(band, dt, y.size)
-        assumptions.append(
-            f"band {band_filter.band[0]:g}-{band_filter.band[1]:g} Hz: zero-phase Butterworth band-pass, "
-            f"{band_filter.skip} samples left out at each end; only modes in the band are reported"
-        )
-    details = {}
+    band_filter = _band_filter(request.band, dt, prepared.segment.size, assumptions)
     if method_used in SINGLE_MODE:
-        modes_found, dropped, residual_std, noise_std, more, details, _ = _single_mode(
-            y, dt, method_used, band_filter, bootstrap, seed, assumptions
-        )
-        warnings.extend(more)
-        offset = prepared.offset
-        details = _scaled_details(details, scale)
-        criterion = "single mode: the strongest spectral peak" + (" in the band" if band_filter else "")
-        fit_start, fit_stop = prepared.time_origin, prepared.time_origin + y.size * dt
+        # the segment is of order one (divided by prepared.scale); amplitudes are scaled back below
+        fit = _single_mode(prepared.segment, dt, method_used, band_filter, request.bootstrap, request.seed,
+                           assumptions)
+        fit = replace(fit, details=_scaled_details(fit.details, prepared.scale))
+        window = prepared.time_origin, prepared.time_origin + prepared.segment.size * dt
     else:
-        analysed, fit_dt, shift, white_factor = _fit_input(y, dt, band_filter)
-        if band_filter is not None and band_filter.stride > 1:
-            assumptions.append(f"band-passed decay decimated by {band_filter.stride} for the fit")
-        try:
-            modes_found, dropped, residual_std, noise_std, fit_offset, criterion, more, details = _multi_mode(
-                analysed, fit_dt, method_used, band_filter, modes, shift, white_factor, min_relative_energy
-            )
-        except InputError as error:
-            if band_filter is None:
-                raise
-            raise InputError(f"{error}{_band_hint(band_filter, dt, record.duration)}") from None
-        warnings.extend(more)
-        offset = prepared.offset + fit_offset * scale
-        fit_start = prepared.time_origin + shift
-        fit_stop = fit_start + analysed.size * fit_dt
+        fit, window = _multi_mode_fit(prepared, record, method_used, band_filter, request, assumptions)
+    warnings.extend(fit.warnings)
+    modes_found = fit.modes
     _check_decay(method_used, modes_found, record, band_filter, dt, warnings)
-    if method_used not in SINGLE_MODE and onset_uncertainty:
-        options = (detrend, band, method_used, modes, min_relative_energy)
-        modes_found = _with_onset_uncertainty(modes_found, record, options, dt, assumptions, warnings)
+    if method_used not in SINGLE_MODE and request.onset_uncertainty:
+        modes_found = _with_onset_uncertainty(modes_found, record, request, dt, assumptions, warnings)
     if record.duration * min(m.frequency for m in modes_found) < 3:
         warnings.append("record shorter than 3 periods of the lowest mode: its estimate is poorly conditioned")
+    return _result(record, prepared, method_used, replace(fit, modes=modes_found), window, band_filter,
+                   assumptions, warnings)
+
+
+def _band_filter(band, dt, size, assumptions):
+    """The band-pass asked for (stated in the assumptions), or ``None``."""
+    if band is None:
+        return None
+    band_filter = _Band(band, dt, size)
+    assumptions.append(
+        f"band {band_filter.band[0]:g}-{band_filter.band[1]:g} Hz: zero-phase Butterworth band-pass, "
+        f"{band_filter.skip} samples left out at each end; only modes in the band are reported"
+    )
+    return band_filter
+
+
+def _multi_mode_fit(prepared, record, method_used, band_filter, request: _Request, assumptions):
+    """(fit, (start, stop) of the samples fitted in s): the multi-mode fit of the prepared segment; a refusal in a
+    band says how the band could be chosen."""
+    data = _fit_data(prepared.segment, prepared.dt, band_filter)
+    if band_filter is not None and band_filter.stride > 1:
+        assumptions.append(f"band-passed decay decimated by {band_filter.stride} for the fit")
+    options = _FitOptions(method_used, band_filter, request.modes, request.min_relative_energy)
+    try:
+        fit = _multi_mode(data, options)
+    except InputError as error:
+        if band_filter is None:
+            raise
+        raise InputError(f"{error}{_band_hint(band_filter, prepared.dt, record.duration)}") from None
+    fit_start = prepared.time_origin + data.shift
+    return fit, (fit_start, fit_start + data.y.size * data.dt)
+
+
+def _result(record, prepared, method_used, fit: _Fit, window, band_filter, assumptions, warnings):
+    """The result, amplitudes, noise and offset back in the record's unit."""
+    scale = prepared.scale
+    offset = prepared.offset if fit.offset is None else prepared.offset + fit.offset * scale
     return IdentificationResult(
         modes=tuple(replace(m, amplitude=m.amplitude * scale, amplitude_std=m.amplitude_std * scale)
-                    for m in modes_found),
+                    for m in fit.modes),
         method=method_used,
-        residual_std=residual_std * scale,
+        residual_std=fit.residual_std * scale,
         assumptions=tuple(assumptions),
         record=record,
-        dropped=tuple(replace(d, amplitude=d.amplitude * scale) for d in dropped),
+        dropped=tuple(replace(d, amplitude=d.amplitude * scale) for d in fit.dropped),
         warnings=tuple(warnings),
         time_origin=prepared.time_origin,
         quantity=record.quantity,
         offset=offset,
-        noise_std=float(noise_std) * scale,
-        fit_start=fit_start,
-        fit_stop=fit_stop,
-        criterion=criterion,
-        details=dict(details),
+        noise_std=float(fit.noise_std) * scale,
+        fit_start=window[0],
+        fit_stop=window[1],
+        criterion=fit.criterion,
+        details=dict(fit.details),
         band=None if band_filter is None else band_filter.band,
     )
