@@ -121,3 +121,20 @@ def test_response_rejects_bad_input(sdof):
         Excitation("pulse", "output", 1.0)
     with pytest.raises(InputError, match="increase"):
         Excitation("signal", "output", samples=(np.array([0.0, 0.0]), np.array([1.0, 2.0])))
+
+
+def test_frf_at_an_undamped_resonance_is_nan_and_said():
+    """Found by tests/test_fuzz.py through `flexdyn report`: a drawing without damping whose mode fell exactly on
+    a frequency of the FRF grid ended in LinAlgError (singular K - w^2 M)."""
+    import numpy as np
+
+    from flexdyn.prb import build, frf, modal
+    from flexdyn.prb.generators import lever
+
+    model = build(lever(stiffness=10.0))
+    f1 = modal(model).frequencies[0]
+    result = frf(model, ["input"], ["input"], np.array([0.0, f1]))
+    H = result.H[("input", "input")]
+    # at f1, K - w^2 M is singular or round-off away from it (machine-dependent): unbounded, or said to be
+    said = any("undamped resonance" in a for a in result.assumptions)
+    assert (np.isnan(H[1]) and said) or abs(H[1]) > 1e8 * abs(H[0])

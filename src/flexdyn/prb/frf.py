@@ -29,11 +29,19 @@ def frf(model, inputs, outputs, f) -> FrequencyResponse:
     a_in = np.array([model.port(p) for p in inputs]).T
     a_out = np.array([model.port(p) for p in outputs])
     H = {(i, o): np.empty(len(f), dtype=complex) for i in inputs for o in outputs}
+    resonant = []
     for k, fk in enumerate(f):
         w = 2 * np.pi * fk
         Z = model.K - w**2 * model.M + 1j * w * model.C
-        G = a_out @ np.linalg.solve(Z, a_in.astype(complex))
+        try:
+            G = a_out @ np.linalg.solve(Z, a_in.astype(complex))
+        except np.linalg.LinAlgError:  # an undamped mode exactly at fk: the receptance is unbounded there
+            G = np.full((len(outputs), len(inputs)), np.nan, dtype=complex)
+            resonant.append(fk)
         for ii, i in enumerate(inputs):
             for oo, o in enumerate(outputs):
                 H[(i, o)][k] = G[oo, ii]
-    return FrequencyResponse(f=f, H=H, model=model.hinge_model, assumptions=model.assumptions)
+    notes = () if not resonant else (
+        f"undamped resonance at {', '.join(f'{x:.6g}' for x in resonant[:5])} Hz: the receptance is unbounded "
+        "there and left out (NaN)",)
+    return FrequencyResponse(f=f, H=H, model=model.hinge_model, assumptions=(*model.assumptions, *notes))
