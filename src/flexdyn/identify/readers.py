@@ -30,6 +30,7 @@ import os
 import re
 import struct
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -247,6 +248,20 @@ def _is_time_column(x: np.ndarray) -> bool:
     return bool(np.all(step > 0) and abs(x[0]) < 10 * np.mean(step) + 1e3)
 
 
+@dataclass(frozen=True)
+class _Columns:
+    """The channels of one file: where they come from, their names, units and samples."""
+
+    source: str
+    names: list[str]
+    units: list[str]
+    columns: list[np.ndarray]
+
+    @property
+    def count(self) -> int:
+        return len(self.columns)
+
+
 def _assemble(
     source: str,
     names: list[str],
@@ -260,82 +275,19 @@ def _assemble(
     force_unit_hint: str = "",
 ) -> Record:
     """Pick time, force and response among the columns and build a checked Record."""
-    roles = dict(roles or {})
+    cols = _Columns(source, names, units, columns)
+    roles = _named_roles(cols, dict(roles or {}))
     assumptions = []
-    count = len(columns)
-    for i in range(count):
-        if i in roles:
-            continue
-        role = _quantity_from_unit(units[i])
-        if names[i].strip().lower() in _TIME_NAMES or role == "time":
-            roles[i] = "time"
-        elif role == "force" or _is_force_name(names[i]):
-            roles[i] = "force"
-    time_index = [i for i, r in roles.items() if r == "time"]
-    time = time_known
-    if time is None and time_index:
-        k = time_index[0]
-        scale = 1.0
-        if units[k]:
-            try:
-                scale = to_si(f"1 {units[k]}", "s")
-            except InputError:
-                raise InputError(f"{source}: time column '{names[k]}' has unit '{units[k]}', which is not a time "
-                                 f"(use s, ms, ...)") from None
-        time = columns[k] * scale
-    if time is None and dt is None and count > 1 and _is_time_column(columns[0]):
-        roles[0] = "time"
-        time = columns[0]
-        assumptions.append(f"column '{names[0]}' taken as time (strictly increasing)")
-    if time is not None:
-        file_dt = _check_time(np.asarray(time, dtype=float), source)
-        if dt is not None and abs(file_dt - dt) > 1e-6 * dt:
-            raise InputError(
-                f"{source}: --fs {1 / dt:g} Hz disagrees with the file's time column ({1 / file_dt:.6g} Hz)"
-            )
-        dt = file_dt
-        t0 = float(time[0])
-    else:
-        t0 = 0.0
-    if dt is None:
-        raise InputError(f"{source}: no time column and no sampling rate; give --fs (e.g. --fs 25600)")
-    candidates = [i for i in range(count) if roles.get(i) not in ("time", "force")]
+    dt, t0 = _time_axis(cols, dt, roles, time_known, assumptions)
     if channel is not None:
-        key = str(channel)
-        matches = [i for i in range(count) if names[i] == key]
-        if not matches and key.lstrip("-").isdigit() and -count <= int(key) < count:
-            matches = [int(key) % count]
-        if not matches:
-            listing = ", ".join(f"{i}:'{n}'" for i, n in enumerate(names))
-            raise InputError(f"{source}: no channel {key!r}; channels are {listing}")
-        response = matches[0]
-        if roles.get(response) == "time":
-            raise InputError(f"{source}: channel {key!r} is the time column")
+        response = _chosen_channel(cols, channel, roles)
     else:
-        unnamed = [i for i in candidates if not names[i] or names[i].isdigit()]
-        # Unnamed arrays (NPY): an impulse-like column among several is the hammer force.
-        if len(candidates) > 1 and len(unnamed) == len(candidates):
-            for i in candidates[:-1]:
-                if _looks_like_impulse(columns[i]):
-                    roles[i] = "force"
-                    assumptions.append(f"channel {names[i]} taken as force (an impulse: 99 % energy in 2 %)")
-            candidates = [i for i in candidates if roles.get(i) != "force"]
-        if not candidates:
-            raise InputError(f"{source}: no response channel (only time/force columns)")
-        response = candidates[-1]
-        if len(candidates) > 1:
-            others = ", ".join(f"'{names[i]}'" for i in candidates[:-1])
-            assumptions.append(f"response channel '{names[response]}' (last column); others: {others}")
-    force_index = [i for i in range(count) if roles.get(i) == "force" and i != response]
+        response = _last_response(cols, roles, assumptions)
+    force_index = [i for i in range(cols.count) if roles.get(i) == "force" and i != response]
     force = np.asarray(columns[force_index[0]], dtype=float) if force_index else None
     force_unit = (units[force_index[0]] if force_index else "") or force_unit_hint
     if quantity is None:
-        quantity = _quantity_from_unit(units[response]) or _quantity_from_name(names[response])
-        if quantity in (None, "time", "force"):
-            if quantity in ("time", "force"):
-                raise InputError(f"{source}: channel '{names[response]}' is a {quantity}, not a response")
-            quantity = "acceleration"
-            assumptions.append("quantity not stated in the file: taken as acceleration (override with --quantity)")
+        quantity = _response_quantity(cols, response, assumptions)
     record = Record(
         signal=np.asarray(columns[response], dtype=float),
         dt=float(dt),
@@ -349,6 +301,100 @@ def _assemble(
         assumptions=tuple(assumptions),
     )
     return check_record(record)
+
+
+def _named_roles(cols: _Columns, roles: dict[int, str]) -> dict[int, str]:
+    """``roles`` with time and force columns told by their unit or name added (given roles stay)."""
+    for i in range(cols.count):
+        if i in roles:
+            continue
+        role = _quantity_from_unit(cols.units[i])
+        if cols.names[i].strip().lower() in _TIME_NAMES or role == "time":
+            roles[i] = "time"
+        elif role == "force" or _is_force_name(cols.names[i]):
+            roles[i] = "force"
+    return roles
+
+
+def _time_axis(cols: _Columns, dt, roles, time_known, assumptions) -> tuple[float, float]:
+    """(dt, t0) in s: from the time column (given, by role, or a strictly increasing first column, which ``roles``
+    then marks), checked against ``dt`` when both are known; or ``dt`` and 0."""
+    source, names, units, columns = cols.source, cols.names, cols.units, cols.columns
+    time_index = [i for i, r in roles.items() if r == "time"]
+    time = time_known
+    if time is None and time_index:
+        k = time_index[0]
+        scale = 1.0
+        if units[k]:
+            try:
+                scale = to_si(f"1 {units[k]}", "s")
+            except InputError:
+                raise InputError(f"{source}: time column '{names[k]}' has unit '{units[k]}', which is not a time "
+                                 f"(use s, ms, ...)") from None
+        time = columns[k] * scale
+    if time is None and dt is None and cols.count > 1 and _is_time_column(columns[0]):
+        roles[0] = "time"
+        time = columns[0]
+        assumptions.append(f"column '{names[0]}' taken as time (strictly increasing)")
+    if time is not None:
+        file_dt = _check_time(np.asarray(time, dtype=float), source)
+        if dt is not None and abs(file_dt - dt) > 1e-6 * dt:
+            raise InputError(
+                f"{source}: --fs {1 / dt:g} Hz disagrees with the file's time column ({1 / file_dt:.6g} Hz)"
+            )
+        return file_dt, float(time[0])
+    if dt is None:
+        raise InputError(f"{source}: no time column and no sampling rate; give --fs (e.g. --fs 25600)")
+    return dt, 0.0
+
+
+def _chosen_channel(cols: _Columns, channel, roles) -> int:
+    """The index of the response channel asked for by name or index (not the time column)."""
+    key, count = str(channel), cols.count
+    matches = [i for i in range(count) if cols.names[i] == key]
+    if not matches and key.lstrip("-").isdigit() and -count <= int(key) < count:
+        matches = [int(key) % count]
+    if not matches:
+        listing = ", ".join(f"{i}:'{n}'" for i, n in enumerate(cols.names))
+        raise InputError(f"{cols.source}: no channel {key!r}; channels are {listing}")
+    response = matches[0]
+    if roles.get(response) == "time":
+        raise InputError(f"{cols.source}: channel {key!r} is the time column")
+    return response
+
+
+def _last_response(cols: _Columns, roles, assumptions) -> int:
+    """The index of the last column that is neither time nor force; among unnamed columns (NPY) an impulse-like
+    one before it is the hammer force, which ``roles`` then marks."""
+    names = cols.names
+    candidates = [i for i in range(cols.count) if roles.get(i) not in ("time", "force")]
+    unnamed = [i for i in candidates if not names[i] or names[i].isdigit()]
+    # Unnamed arrays (NPY): an impulse-like column among several is the hammer force.
+    if len(candidates) > 1 and len(unnamed) == len(candidates):
+        for i in candidates[:-1]:
+            if _looks_like_impulse(cols.columns[i]):
+                roles[i] = "force"
+                assumptions.append(f"channel {names[i]} taken as force (an impulse: 99 % energy in 2 %)")
+        candidates = [i for i in candidates if roles.get(i) != "force"]
+    if not candidates:
+        raise InputError(f"{cols.source}: no response channel (only time/force columns)")
+    response = candidates[-1]
+    if len(candidates) > 1:
+        others = ", ".join(f"'{names[i]}'" for i in candidates[:-1])
+        assumptions.append(f"response channel '{names[response]}' (last column); others: {others}")
+    return response
+
+
+def _response_quantity(cols: _Columns, response, assumptions) -> str:
+    """What the response measures, by its unit or name; acceleration (stated) when neither says."""
+    names = cols.names
+    quantity = _quantity_from_unit(cols.units[response]) or _quantity_from_name(names[response])
+    if quantity in (None, "time", "force"):
+        if quantity in ("time", "force"):
+            raise InputError(f"{cols.source}: channel '{names[response]}' is a {quantity}, not a response")
+        quantity = "acceleration"
+        assumptions.append("quantity not stated in the file: taken as acceleration (override with --quantity)")
+    return quantity
 
 
 # ---------------------------------------------------------------------------------------------- formats
