@@ -142,6 +142,100 @@ def _mean_interval(values, stds, confidence):
     return float(values.mean()), float(np.sqrt(np.sum(np.square(stds))) / values.size), np.inf
 
 
+@dataclass(frozen=True)
+class _Mean:
+    """A mean over records, the standard error of that mean and its degrees of freedom (``inf``: from a bound)."""
+
+    mean: float
+    se: float
+    df: float
+
+
+@dataclass(frozen=True)
+class _Side:
+    """The compared mode in each record of one side: damping ratios, frequencies (Hz) and their means."""
+
+    modes: tuple[IdentifiedMode, ...]
+    zeta: np.ndarray
+    frequency: np.ndarray
+    zeta_mean: _Mean
+    frequency_mean: _Mean
+
+
+def _side(results, frequency, confidence) -> _Side:
+    """The mode nearest ``frequency`` in each of ``results``, with the means of its damping ratio and frequency."""
+    modes = tuple(_pick(r, frequency) for r in results)
+    zeta, freq = np.array([m.damping_ratio for m in modes]), np.array([m.frequency for m in modes])
+    return _Side(modes, zeta, freq, _Mean(*_mean_interval(zeta, [m.damping_ratio_std for m in modes], confidence)),
+                 _Mean(*_mean_interval(freq, [m.frequency_std for m in modes], confidence)))
+
+
+def _welch_df(v_a, v_b, d_a, d_b):
+    denominator = (v_a**2 / d_a if np.isfinite(d_a) else 0.0) + (v_b**2 / d_b if np.isfinite(d_b) else 0.0)
+    return (v_a + v_b) ** 2 / denominator if denominator > 0 else np.inf
+
+
+def _welch_intervals(b: _Side, a: _Side, ratio, confidence):
+    """(ratio interval, frequency shift, its interval): delta method on ``ln R``, Welch-Satterthwaite dof."""
+    quantile = 0.5 + confidence / 2
+    zb, za, fb, fa = b.zeta_mean, a.zeta_mean, b.frequency_mean, a.frequency_mean
+    v_a, v_b = (za.se / za.mean) ** 2, (zb.se / zb.mean) ** 2
+    df = _welch_df(v_a, v_b, za.df, zb.df)
+    half = (stats.t.ppf(quantile, df) if np.isfinite(df) else stats.norm.ppf(quantile)) * np.sqrt(v_a + v_b)
+    ratio_ci = (float(ratio * np.exp(-half)), float(ratio * np.exp(half)))
+    fdf = _welch_df(fa.se**2, fb.se**2, fa.df, fb.df)
+    fhalf = (stats.t.ppf(quantile, fdf) if np.isfinite(fdf) else stats.norm.ppf(quantile)) * np.hypot(fa.se, fb.se)
+    shift = float(fa.mean - fb.mean)
+    return ratio_ci, shift, (shift - float(fhalf), shift + float(fhalf))
+
+
+def _bootstrap_intervals(b: _Side, a: _Side, confidence, resamples, seed):
+    """(ratio interval, frequency shift, its interval): records resampled within each side, percentile interval
+    (a side of one record is drawn from its per-record uncertainty)."""
+    rng = np.random.default_rng(seed)
+
+    def draws(values, se):
+        if values.size >= 2:
+            idx = rng.integers(0, values.size, size=(resamples, values.size))
+            return values[idx].mean(axis=1)
+        return values.mean() + se * rng.standard_normal(resamples)
+
+    ratios = draws(a.zeta, a.zeta_mean.se) / draws(b.zeta, b.zeta_mean.se)
+    shifts = draws(a.frequency, a.frequency_mean.se) - draws(b.frequency, b.frequency_mean.se)
+    tail = 100 * (1 - confidence) / 2
+    ratio_ci = tuple(float(v) for v in np.percentile(ratios, [tail, 100 - tail]))
+    shift = float(a.frequency_mean.mean - b.frequency_mean.mean)
+    shift_ci = tuple(float(v) for v in np.percentile(shifts, [tail, 100 - tail]))
+    return ratio_ci, shift, shift_ci
+
+
+def _p_value(b: _Side, a: _Side) -> float:
+    """Welch's t-test of equal mean damping, or a normal test on the per-record bounds with a single record."""
+    if b.zeta.size >= 2 and a.zeta.size >= 2:
+        return float(stats.ttest_ind(a.zeta, b.zeta, equal_var=False).pvalue)
+    z = (a.zeta_mean.mean - b.zeta_mean.mean) / np.hypot(a.zeta_mean.se, b.zeta_mean.se)
+    return float(2 * stats.norm.sf(abs(z)))
+
+
+def _assumptions(frequency, b: _Side, a: _Side) -> list[str]:
+    assumptions = [f"compared mode: nearest to {frequency:.5g} Hz in every record"]
+    if min(b.zeta.size, a.zeta.size) < 2:
+        assumptions.append(
+            "one record on a side: its interval uses the per-record uncertainty (CRLB and onset parts), a lower "
+            "bound on the real repeat-to-repeat scatter; repeat the test"
+        )
+    return assumptions
+
+
+def _peak_means(before, after, assumptions) -> tuple[float, float]:
+    """Mean peak amplitude before and after, per unit peak force when every record has a force channel."""
+    peaks_b = [_peak(r) for r in before]
+    peaks_a = [_peak(r) for r in after]
+    if all(p[1] for p in peaks_b + peaks_a):
+        assumptions.append("peak amplitude per unit peak force (every record has a force channel)")
+    return float(np.mean([p[0] for p in peaks_b])), float(np.mean([p[0] for p in peaks_a]))
+
+
 def compare_treatments(
     before,
     after,
@@ -169,77 +263,29 @@ def compare_treatments(
         raise InputError(f"interval {interval!r}: must be 'welch' or 'bootstrap'")
     if frequency is None:
         frequency = max(before[0].modes, key=_energy).frequency
-    mb = [_pick(r, frequency) for r in before]
-    ma = [_pick(r, frequency) for r in after]
-    zb, za = np.array([m.damping_ratio for m in mb]), np.array([m.damping_ratio for m in ma])
-    fb, fa = np.array([m.frequency for m in mb]), np.array([m.frequency for m in ma])
-    assumptions = [f"compared mode: nearest to {frequency:.5g} Hz in every record"]
-    if min(zb.size, za.size) < 2:
-        assumptions.append(
-            "one record on a side: its interval uses the per-record uncertainty (CRLB and onset parts), a lower "
-            "bound on the real repeat-to-repeat scatter; repeat the test"
-        )
-    ratio = float(za.mean() / zb.mean())
-    quantile = 0.5 + confidence / 2
-    m_b, se_b, df_b = _mean_interval(zb, [m.damping_ratio_std for m in mb], confidence)
-    m_a, se_a, df_a = _mean_interval(za, [m.damping_ratio_std for m in ma], confidence)
-    fm_b, fse_b, fdf_b = _mean_interval(fb, [m.frequency_std for m in mb], confidence)
-    fm_a, fse_a, fdf_a = _mean_interval(fa, [m.frequency_std for m in ma], confidence)
-
-    def welch_df(v_a, v_b, d_a, d_b):
-        denominator = (v_a**2 / d_a if np.isfinite(d_a) else 0.0) + (v_b**2 / d_b if np.isfinite(d_b) else 0.0)
-        return (v_a + v_b) ** 2 / denominator if denominator > 0 else np.inf
-
+    b, a = _side(before, frequency, confidence), _side(after, frequency, confidence)
+    assumptions = _assumptions(frequency, b, a)
+    ratio = float(a.zeta.mean() / b.zeta.mean())
     if interval == "welch":
-        v_a, v_b = (se_a / m_a) ** 2, (se_b / m_b) ** 2
-        df = welch_df(v_a, v_b, df_a, df_b)
-        half = (stats.t.ppf(quantile, df) if np.isfinite(df) else stats.norm.ppf(quantile)) * np.sqrt(v_a + v_b)
-        ratio_ci = (float(ratio * np.exp(-half)), float(ratio * np.exp(half)))
-        fdf = welch_df(fse_a**2, fse_b**2, fdf_a, fdf_b)
-        fhalf = (stats.t.ppf(quantile, fdf) if np.isfinite(fdf) else stats.norm.ppf(quantile)) * np.hypot(fse_a, fse_b)
-        shift = float(fm_a - fm_b)
-        shift_ci = (shift - float(fhalf), shift + float(fhalf))
+        ratio_ci, shift, shift_ci = _welch_intervals(b, a, ratio, confidence)
     else:
-        rng = np.random.default_rng(seed)
-
-        def draws(values, se):
-            if values.size >= 2:
-                idx = rng.integers(0, values.size, size=(resamples, values.size))
-                return values[idx].mean(axis=1)
-            return values.mean() + se * rng.standard_normal(resamples)
-
-        ratios = draws(za, se_a) / draws(zb, se_b)
-        shifts = draws(fa, fse_a) - draws(fb, fse_b)
-        tail = 100 * (1 - confidence) / 2
-        ratio_ci = tuple(float(v) for v in np.percentile(ratios, [tail, 100 - tail]))
-        shift = float(fm_a - fm_b)
-        shift_ci = tuple(float(v) for v in np.percentile(shifts, [tail, 100 - tail]))
-    if zb.size >= 2 and za.size >= 2:
-        p_value = float(stats.ttest_ind(za, zb, equal_var=False).pvalue)
-    else:
-        z = (m_a - m_b) / np.hypot(se_a, se_b)
-        p_value = float(2 * stats.norm.sf(abs(z)))
-    peaks_b = [_peak(r) for r in before]
-    peaks_a = [_peak(r) for r in after]
-    if all(p[1] for p in peaks_b + peaks_a):
-        assumptions.append("peak amplitude per unit peak force (every record has a force channel)")
-    settle_b = float(np.mean([m.settling_time() for m in mb]))
-    settle_a = float(np.mean([m.settling_time() for m in ma]))
+        ratio_ci, shift, shift_ci = _bootstrap_intervals(b, a, confidence, resamples, seed)
+    peak_b, peak_a = _peak_means(before, after, assumptions)
     return TreatmentComparison(
         frequency=float(frequency),
-        zeta_before=tuple(float(v) for v in zb),
-        zeta_after=tuple(float(v) for v in za),
-        frequency_before=tuple(float(v) for v in fb),
-        frequency_after=tuple(float(v) for v in fa),
+        zeta_before=tuple(float(v) for v in b.zeta),
+        zeta_after=tuple(float(v) for v in a.zeta),
+        frequency_before=tuple(float(v) for v in b.frequency),
+        frequency_after=tuple(float(v) for v in a.frequency),
         zeta_ratio=ratio,
         zeta_ratio_ci=(float(ratio_ci[0]), float(ratio_ci[1])),
-        p_value=p_value,
+        p_value=_p_value(b, a),
         frequency_shift=shift,
         frequency_shift_ci=(float(shift_ci[0]), float(shift_ci[1])),
-        settling_time_before=settle_b,
-        settling_time_after=settle_a,
-        peak_amplitude_before=float(np.mean([p[0] for p in peaks_b])),
-        peak_amplitude_after=float(np.mean([p[0] for p in peaks_a])),
+        settling_time_before=float(np.mean([m.settling_time() for m in b.modes])),
+        settling_time_after=float(np.mean([m.settling_time() for m in a.modes])),
+        peak_amplitude_before=peak_b,
+        peak_amplitude_after=peak_a,
         interval=interval,
         confidence=confidence,
         before=before,
