@@ -32,13 +32,19 @@ _MAX_NOTE = 100  # characters of an assumption in a repr
 _PREFIXES = ((1e9, "G"), (1e6, "M"), (1e3, "k"), (1.0, ""), (1e-3, "m"), (1e-6, "u"), (1e-9, "n"), (1e-12, "p"))
 
 
-def _num(x, digits: int = 4) -> str:
-    """A number with ``digits`` significant digits; "-" for a missing or infinite value."""
+def _finite(x) -> float | None:
+    """``x`` as a float, or None when it is missing, not a number or not finite (shown as "-")."""
     try:
         x = float(x)
     except (TypeError, ValueError):
-        return "-"
-    if not np.isfinite(x):
+        return None
+    return x if np.isfinite(x) else None
+
+
+def _num(x, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits; "-" for a missing or infinite value."""
+    x = _finite(x)
+    if x is None:
         return "-"
     if x == 0 or 1e-3 <= abs(x) < 1e7:  # positional, so 25000 does not become 2.5e+04
         return np.format_float_positional(x, precision=digits, unique=False, fractional=False, trim="-")
@@ -47,11 +53,8 @@ def _num(x, digits: int = 4) -> str:
 
 def _si(x, unit: str, digits: int = 4, up: bool = False) -> str:
     """``x`` in ``unit`` with an SI prefix below 1 ("12.3 um"), and above 1 only when ``up`` ("473 MPa")."""
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return "-"
-    if not np.isfinite(x):
+    x = _finite(x)
+    if x is None:
         return "-"
     if abs(x) >= 1.0 and not up:
         return f"{_num(x, digits)} {unit}"
@@ -63,11 +66,8 @@ def _si(x, unit: str, digits: int = 4, up: bool = False) -> str:
 
 def _mass(kg, unit: str = "m") -> str:
     """An effective mass in g (kg from 1 kg up); an effective inertia (kg m^2) on a rotational channel."""
-    try:
-        kg = float(kg)
-    except (TypeError, ValueError):
-        return "-"
-    if not np.isfinite(kg):
+    kg = _finite(kg)
+    if kg is None:
         return "-"
     if unit == "rad":
         return f"{kg:.4g} kg m^2"
