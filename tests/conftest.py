@@ -8,11 +8,19 @@
 The fast loop while working is ``.venv/bin/python -m pytest -q -m "not slow"``; CI runs everything. A missing
 tool or data set skips on a developer's machine and fails under ``CI=true`` (``tests/_require.py``). Whole modules
 are marked here by what they need, so the rule lives in one place.
+
+Property tests (hypothesis) draw the same examples on every run (``derandomize``): a suite must pass or fail the
+same way on every machine and every run. Exploring new examples at random is ``bench/fuzz.py``'s job (10^4 of
+each kind per run), and what it finds becomes a regression test.
 """
 
 from __future__ import annotations
 
 import pytest
+from hypothesis import settings
+
+settings.register_profile("flexdyn", derandomize=True, database=None)
+settings.load_profile("flexdyn")
 
 MARKERS = {
     "calculix": "needs CalculiX (ccx): skipped without it, failed under CI=true",

@@ -92,8 +92,9 @@ def _key(key: str) -> str:
 
 
 def _string(text: str) -> str:
-    # JSON's escapes are TOML's (\" \\ \n \t \uXXXX), and non-ASCII stays as written
-    return json.dumps(text, ensure_ascii=False)
+    # JSON's escapes are TOML's (\" \\ \n \t \uXXXX), and non-ASCII stays as written; JSON leaves DEL (U+007F)
+    # bare, which TOML forbids in a string
+    return json.dumps(text, ensure_ascii=False).replace("\x7f", "\\u007f")
 
 
 def _value(value) -> str:
