@@ -237,3 +237,19 @@ def test_measured_records_by_shipped_name_or_path(capsys, monkeypatch):
     capsys.readouterr()
     refused(capsys, ["compare", "single-hinge-lever", "--no-fem", "--measured", "measurments_1"],
             "--measured measurments_1", "did you mean the shipped record 'measurements_1'")
+
+
+# ------------------------------------------------------------------------------ found by bench/fuzz.py --n 10000
+
+
+def test_a_bare_unit_is_not_a_value(tmp_path, capsys):
+    """pint reads "mm" as 1 mm: a plate thickness written as a bare unit was silently 1 mm."""
+    path = write(tmp_path, BASE.replace('thickness = "10 mm"', 'thickness = "mm"'))
+    refused(capsys, ["check", str(path)], "[plate]", "thickness = 'mm' has no number")
+
+
+def test_a_duplicated_body_name_is_reported_not_a_traceback(tmp_path, capsys):
+    """A drawn and a lumped body of one name: the hinge rules took the lumped one's missing outline (ValueError)."""
+    lumped = '[[body]]\nname = "lever"\nmass = "10 g"\ninertia = "1e-6 kg m^2"\ncentroid = [30, 0]\n\n[[hinge]]'
+    path = write(tmp_path, BASE.replace("[[hinge]]", lumped, 1))
+    refused(capsys, ["check", str(path)], "the name 'lever' is used by 2 body entries")

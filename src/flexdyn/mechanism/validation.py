@@ -158,7 +158,7 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
           unit: str = "mm", scale: float = 1e-3, ordered: bool = True) -> list[str]:
     """Every rule of the module docstring, as a list of problems (empty when the mechanism is valid).
 
-    The rules run in this order: unique names, what the file describes (bodies or a lumped table), outlines
+    The rules run in this order (when names repeat, only that is reported): unique names, what the file describes (bodies or a lumped table), outlines
     and holes, masses of moving bodies, body contacts, hinges, connectivity, then ports, point masses, sensors
     and actuators.
 
@@ -177,6 +177,8 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
                    bodies={b.name: b for b in mech.bodies}, hinges={h.name: h for h in mech.hinges},
                    ports={p.name: p for p in mech.ports})
     problems = _check_names(ctx)
+    if problems:  # a reference to a duplicated name means two entries: the rules that follow the names stop here
+        return problems
     problems += _check_contents(ctx)
     outline_problems, drawn = _check_outlines(ctx)
     problems += outline_problems
