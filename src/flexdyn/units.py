@@ -96,7 +96,8 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
             if bare is not None:
                 return _finite(bare, value, name)
             if not any(c.isdigit() for c in text):  # pint reads a bare unit ("mm") as 1 of it
-                raise InputError(f"{name} = {value!r} has no number; write the value with its unit, e.g. '1 {shown or unit}'")
+                raise InputError(f"{name} = {value!r} has no number; write the value with its unit, "
+                                 f"e.g. '1 {shown or unit}'")
             try:
                 quantity = ureg.Quantity(text)
             except Exception as error:  # pint raises several unrelated types for bad text

@@ -158,9 +158,9 @@ def check(mech: Mechanism, *, label: Callable[[str, str], str] = _default_label,
           unit: str = "mm", scale: float = 1e-3, ordered: bool = True) -> list[str]:
     """Every rule of the module docstring, as a list of problems (empty when the mechanism is valid).
 
-    The rules run in this order (when names repeat, only that is reported): unique names, what the file describes (bodies or a lumped table), outlines
-    and holes, masses of moving bodies, body contacts, hinges, connectivity, then ports, point masses, sensors
-    and actuators.
+    The rules run in this order (when names repeat, only that is reported): unique names, what the file
+    describes (bodies or a lumped table), outlines and holes, masses of moving bodies, body contacts, hinges,
+    connectivity, then ports, point masses, sensors and actuators.
 
     Parameters
     ----------
