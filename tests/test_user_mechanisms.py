@@ -28,3 +28,11 @@ def test_hinge_strips_that_cross_inside_one_body_mesh():
     f_prb = prb.modal(prb.build(mech)).frequencies[0]
     assert f_prb == pytest.approx(f_fe, rel=0.06)
     assert f_prb > f_fe  # beam theory is stiffer than plane-stress FE
+
+
+def test_a_leaf_beside_a_stiff_actuator_analyses(capsys):
+    """Found by bench/fuzz.py: a 2e-13 N m/rad leaf beside a 1e5 N/m actuator the mode does not move; the K_eq
+    breakdown check asserted 1e-9 where the null space's round-off leaves 1e-18 of the actuator (4e-5 of K_eq)."""
+    from flexdyn.cli import main
+
+    assert main(["analyze", str(MECHANISMS / "fuzz-leaf-beside-stiff-actuator.toml"), "--json"]) == 0
