@@ -46,3 +46,8 @@ if [ -e /usr/include/suitesparse/cholmod.h ]; then
     || echo "setup.sh: scikit-sparse did not build against SuiteSparse; flexdyn falls back to SuperLU" >&2
 fi
 [ "$cholmod" = 1 ] || .venv/bin/python -m pip install -q -e ".${test_extra:+[$test_extra]}"
+
+# Byte-compile flexdyn's own sources, as pip does for a package it installs (an editable install is not): where
+# Python may not write bytecode (PYTHONDONTWRITEBYTECODE, a read-only tree) it would otherwise compile every
+# module again at each start, about 0.5 s of every command (bench/cli_startup.py)
+.venv/bin/python -m compileall -q src >/dev/null

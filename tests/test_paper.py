@@ -55,9 +55,9 @@ def test_json_gives_the_corrected_numbers_and_out_writes_figures(tmp_path, capsy
     assert data["accelerometer"]["paper_omega_hz"] == pytest.approx(39.34, abs=5e-3)
 
     for name in ("fig16_velocity", "displacement", "acceleration"):
-        png, svg = out / f"{name}.png", out / f"{name}.svg"
-        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+        svg = out / f"{name}.svg"
         assert b"<svg" in svg.read_bytes()[:1000] and svg.stat().st_size > 20_000
+        assert not (out / f"{name}.png").exists()  # the report embeds SVG; PNG only with --png (issue 13)
         # drawn once: the lumped figures are the bytes the HTML report embeds, not a second drawing
         assert svg.read_bytes() == (out / "figures" / f"paper-{name}.svg").read_bytes()
     study = data.pop("study")  # the whole study beyond the lumped level (issue 6)

@@ -92,14 +92,13 @@ def test_report_is_self_contained_and_complete(report_dir):
     assert len(sources) >= 7 and all(s.startswith("data:image/svg+xml;base64,") for s in sources)
     assert not re.search(r"(src|href)=['\"]https?://", html)
     assert "<link" not in html and "@import" not in html
-    # every embedded SVG decodes to an SVG of a real size, the same bytes as figures/NAME.svg, with its PNG
+    # every embedded SVG decodes to an SVG of a real size, the same bytes as figures/NAME.svg
     figures = report_dir / "figures"
     for source in sources:
         data = base64.b64decode(source.split(",", 1)[1])
         assert data.startswith(b"<?xml") and b"<svg" in data[:1000] and len(data) > 5000
         assert any(data == svg.read_bytes() for svg in figures.glob("*.svg"))
-    for svg in figures.glob("*.svg"):
-        assert svg.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not list(figures.glob("*.png"))  # no PNG unless asked for (--png): the page embeds the SVG
     for heading in ("The mechanism", "Hinge stiffness by every model", "Natural frequencies and mode shapes",
                     "Damped free responses", "Dynamic comparison per period", "Identification from measurement",
                     "Every assumption", "Versions"):

@@ -4,6 +4,7 @@ free decay give the same bits as scipy's brentq and OdeSolution, and the long co
 times on a terminal only."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -35,6 +36,53 @@ def test_a_figure_is_drawn_twice_and_laid_out_once(monkeypatch):
     assert len(draws) == 2 and len(layouts) == 1
     assert svg.startswith(b"<?xml") and png[:8] == b"\x89PNG\r\n\x1a\n"
     assert fig.get_layout_engine() is None  # frozen: what the SVG shows is the PNG's placement
+
+
+def test_an_svg_only_figure_is_laid_out_once_and_drawn_once(monkeypatch):
+    from matplotlib.figure import Figure
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    from flexdyn.report.figures import render, velocity_figure
+
+    curves = {"zeta = 0.01": (np.linspace(0, 1, 50), np.sin(np.linspace(0, 20, 50)))}
+    both_svg, _ = render(velocity_figure(curves))
+    draws, layouts = [], []
+    draw, execute = Figure.draw, ConstrainedLayoutEngine.execute
+    monkeypatch.setattr(Figure, "draw", lambda self, renderer: draws.append(1) or draw(self, renderer))
+    monkeypatch.setattr(ConstrainedLayoutEngine, "execute", lambda self, fig: layouts.append(1) or execute(self, fig))
+    fig = velocity_figure(curves)
+    svg, png = render(fig, png=False)
+    assert len(draws) == 1 and len(layouts) == 1 and png is None
+    assert fig.get_layout_engine() is None
+    # the same placement as with the PNG drawn first: the axes' frame (patch_2) where it was, within a pixel
+    # (0.72 pt at 100 dpi): the layout now runs at the figure's 100 dpi, not the PNG's 110, and text boxes are
+    # whole pixels (measured: 0.19 pt)
+    frames = [[float(v) for v in re.search(r'<g id="patch_2">\s*<path d="M ([\d.]+) ([\d.]+)\s*L ([\d.]+) ',
+                                           text.decode()).groups()] for text in (svg, both_svg)]
+    assert frames[0] == pytest.approx(frames[1], abs=0.72) and frames[0][0] > 20  # not the figure's corner
+
+
+def test_html_figures_have_a_png_only_when_asked_for(tmp_path):
+    from flexdyn.report.figures import velocity_figure
+    from flexdyn.report.html import HtmlDocument
+
+    curves = {"zeta = 0.01": (np.linspace(0, 1, 50), np.sin(np.linspace(0, 20, 50)))}
+    for png in (False, True):
+        doc = HtmlDocument("t", png=png)
+        doc.section("s").figure(lambda: velocity_figure(curves), "decay", "A decay")
+        page = doc.write(tmp_path / str(png)).read_text()
+        written = sorted(p.name for p in (tmp_path / str(png) / "figures").iterdir())
+        assert written == (["decay.png", "decay.svg"] if png else ["decay.svg"])
+        assert ("figures/decay.png" in page) is png  # no link to a file that is not there
+
+
+def test_paper_png_option_writes_each_lumped_figure_in_both_formats(tmp_path):
+    out = tmp_path / "p"
+    assert main(["paper", "--lumped-only", "--png", "--json", "--out", str(out)]) == 0
+    for name in ("fig16_velocity", "displacement", "acceleration"):
+        png = (out / f"{name}.png").read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and (out / f"{name}.svg").stat().st_size > 20_000
+        assert int.from_bytes(png[16:20], "big") == 8 * 150  # an 8-inch figure at the PNG's 150 dpi
 
 
 def test_report_figures_switch_no_backend_and_need_no_pyplot():

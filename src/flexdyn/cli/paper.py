@@ -59,6 +59,9 @@ def register(app: typer.Typer) -> None:
         as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON (SI units).")] = False,
         lumped_only: Annotated[bool, typer.Option(
             "--lumped-only", help="Only the lumped reproduction with its errata (a few seconds; no FE).")] = False,
+        png: Annotated[bool, typer.Option(
+            "--png", help="Also write every figure as PNG beside its SVG (a second rendering of each, about 2 s; "
+            "the HTML embeds the SVG).")] = False,
     ) -> None:
         """Reproduce the seed paper (Nguyen et al. 2020): lumped model with errata, drawn lever by PRB and FE,
         emulated damping test, Table 5 redone; an HTML report in --out.
@@ -79,7 +82,7 @@ def register(app: typer.Typer) -> None:
                 clock("lumped reproduction")
                 report = reproduce(LUMPED_KEYS, progress=clock)
                 clock("figures, report.md and paper.json")
-                report.write(staging)
+                report.write(staging, png=png)
             if as_json:
                 print_json(report.to_json())
             else:
@@ -89,7 +92,7 @@ def register(app: typer.Typer) -> None:
         from ..paper import paper_study
 
         with output_folder(out, "--out") as staging, stage_clock(as_json) as clock:
-            study = paper_study(staging, progress=clock)
+            study = paper_study(staging, progress=clock, png=png)
         if as_json:
             data = study.paper.to_json()
             data["study"] = {key: value for key, value in study.data.items() if key != "paper"}

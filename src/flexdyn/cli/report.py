@@ -105,6 +105,8 @@ def report(
     hinge_model: str = typer.Option(None, "--hinge-model", help="fe-plane-stress, fe-plane-strain or fe-3d: "
                                     "also the PRB with each hinge's compliance from its FE model (default: the "
                                     "file's, when it is one of them)."),
+    png: bool = typer.Option(False, "--png", help="Also write every figure as PNG beside its SVG (a second "
+                             "rendering of each; the page embeds the SVG)."),
     set_: list[str] = set_option(),
 ) -> None:
     """Write an HTML report comparing every method on a mechanism, with figures, tables and assumptions."""
@@ -121,7 +123,7 @@ def report(
                                 elements_across_neck=elements_across_neck, progress=clock, mode=mode,
                                 hinge_model=hinge_model, overrides=set_)
         with output_folder(out, "--out") as staging:
-            write_mechanism_report(result, staging, progress=clock)  # a stage per figure, then the files
+            write_mechanism_report(result, staging, progress=clock, png=png)  # a stage per figure, then the files
             files = sorted(str(p.relative_to(staging)) for p in staging.rglob("*") if p.is_file())
     html = Path(out) / "report.html"
     if json_output:

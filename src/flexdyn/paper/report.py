@@ -19,7 +19,7 @@ The lumped level (:data:`LUMPED_KEYS`) is registered by :mod:`flexdyn.paper.sect
 :class:`Section`, :class:`Table` and :class:`FigureSpec` are the report layer's (:mod:`flexdyn.report.document`):
 this package computes, ``report`` renders. The command line prints every section's summary and tables, merges
 the ``data`` of every section into the JSON (at the top level for ``json_at_top`` sections, otherwise under the
-section's key) and writes the figures as PNG and SVG plus ``report.md`` and ``paper.json``.
+section's key) and writes the figures as SVG (PNG on request) plus ``report.md`` and ``paper.json``.
 
 Examples
 --------
@@ -168,11 +168,12 @@ class PaperReport:
         from .inputs import CITATION
 
         head = ("# The seed paper reproduced by flexdyn\n\n"
-                f"{CITATION}\n\nFigures are in this folder as PNG and SVG; `paper.json` holds the numbers.")
+                f"{CITATION}\n\nFigures are in this folder as SVG; `paper.json` holds the numbers.")
         return head + "\n\n" + "\n\n".join(s.to_markdown() for s in self.sections) + "\n"
 
-    def write(self, folder: str | Path, rendered: dict[str, tuple[bytes, bytes]] | None = None) -> list[Path]:
-        """Write figures (PNG and SVG), ``report.md`` and ``paper.json`` into ``folder``.
+    def write(self, folder: str | Path, rendered: dict[str, tuple[bytes, bytes | None]] | None = None,
+              png: bool = False) -> list[Path]:
+        """Write figures (SVG, and PNG with ``png``), ``report.md`` and ``paper.json`` into ``folder``.
 
         Each figure not in ``rendered`` is drawn and laid out once (:func:`flexdyn.report.figures.render`), the
         PNG at 150 dpi.
@@ -182,9 +183,11 @@ class PaperReport:
         folder : str or Path
             An existing folder; best a staging folder (see :func:`flexdyn.outputs.output_folder`) so that a
             failure leaves nothing half-written.
-        rendered : dict of str to (bytes, bytes), optional
+        rendered : dict of str to (bytes, bytes or None), optional
             A figure's name -> its ``(svg, png)`` bytes when the caller has drawn it already (the HTML report):
-            it is then written as it is, not drawn a second time.
+            it is then written as it is, not drawn a second time (png None: no PNG).
+        png : bool
+            Also draw the PNG of each figure not in ``rendered``.
 
         Returns
         -------
@@ -198,8 +201,10 @@ class PaperReport:
         written = []
         for section in self.sections:
             for spec in section.figures:
-                svg_png = rendered.get(spec.name) or figures.render(spec.draw(), dpi=150)
+                svg_png = rendered.get(spec.name) or figures.render(spec.draw(), dpi=150, png=png)
                 for suffix, data in zip(("svg", "png"), svg_png, strict=True):
+                    if data is None:
+                        continue
                     path = folder / f"{spec.name}.{suffix}"
                     path.write_bytes(data)
                     written.append(path)

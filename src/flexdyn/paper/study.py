@@ -128,7 +128,7 @@ def _assumptions(doc: HtmlDocument, study: PaperStudy) -> None:
                                      for a in d.assumptions)), "dynamic comparisons")
 
 
-def study_document(study: PaperStudy, progress=None) -> tuple[HtmlDocument, dict]:
+def study_document(study: PaperStudy, progress=None, png: bool = False) -> tuple[HtmlDocument, dict]:
     """The HTML report of the study and the JSON written beside it.
 
     Parameters
@@ -137,6 +137,8 @@ def study_document(study: PaperStudy, progress=None) -> tuple[HtmlDocument, dict
         With its ``report`` (every section).
     progress : callable, optional
         ``progress(stage)`` before each figure is drawn ("figure NAME").
+    png : bool
+        Also draw every figure as PNG (the page embeds the SVG).
 
     Returns
     -------
@@ -147,7 +149,7 @@ def study_document(study: PaperStudy, progress=None) -> tuple[HtmlDocument, dict
     """
     doc = HtmlDocument("flexdyn: the seed paper's study, reproduced and corrected",
                        f"{CITATION} Everything below is recomputed by flexdyn; no input beyond the paper.",
-                       progress=progress)
+                       progress=progress, png=png)
     doc.section("Summary").items(study.summary())
     for section in study.report.sections:
         if section.key in LUMPED_KEYS:
@@ -160,19 +162,22 @@ def study_document(study: PaperStudy, progress=None) -> tuple[HtmlDocument, dict
     return doc, {"paper": study.paper.to_json(), **further, "versions": found}
 
 
-def paper_study(out_dir: str | Path | None = "paper-report", *, seed: int = 0, progress=None) -> PaperStudy:
+def paper_study(out_dir: str | Path | None = "paper-report", *, seed: int = 0, progress=None,
+                png: bool = False) -> PaperStudy:
     """Run the whole study of the paper and write its HTML report and JSON into ``out_dir``.
 
     Parameters
     ----------
     out_dir : path or None
         Folder for ``report.html``, ``results.json`` and ``figures/``, and for the lumped reproduction's own
-        files (``fig16_velocity``, ``displacement``, ``acceleration`` as PNG and SVG, ``report.md``,
+        files (``fig16_velocity``, ``displacement``, ``acceleration`` as SVG, ``report.md``,
         ``paper.json``), written completely or not at all; None computes without writing.
     seed : int
         Seed of the emulated experiment's noise.
     progress : callable, optional
         ``progress(stage)`` before each stage.
+    png : bool
+        Also write every figure as PNG, from the same layout as its SVG (about 2 s more).
 
     Returns
     -------
@@ -189,7 +194,7 @@ def paper_study(out_dir: str | Path | None = "paper-report", *, seed: int = 0, p
     with threadpool_limits(limits=1, user_api="blas"):
         say("lumped reproduction")
         study = _study(reproduce(seed=seed, progress=say))
-        doc, data = study_document(study, say)  # a stage per figure
+        doc, data = study_document(study, say, png=png)  # a stage per figure
     html = None
     if out_dir is not None:
         say("report.html, results.json, figures/, report.md and paper.json")

@@ -3,10 +3,10 @@
 Every function takes results (numbers in, SI units) and returns a matplotlib Figure built without pyplot
 (:func:`new_figure`): importing this module switches no backend, so a notebook keeps its inline one, and a
 figure is registered nowhere (it displays in a notebook like any figure). Nothing is drawn twice:
-:func:`render` lays a figure out once, inside the one drawing that gives its PNG, and writes the SVG from that
-frozen layout; :func:`save_figure` writes both. Conventions every figure follows (tested on the report's
-figures): constrained layout (no clipped title), every numeric axis labelled with its unit in brackets at the
-end ("x (mm)", "K (N m/rad)", "(1)" for a ratio), legends outside the data, lengths in mm.
+:func:`render` lays a figure out once (inside the one drawing that gives its PNG, when a PNG is wanted) and
+writes the SVG from that frozen layout; :func:`save_figure` writes both. Conventions every figure follows
+(tested on the report's figures): constrained layout (no clipped title), every numeric axis labelled with its
+unit in brackets at the end ("x (mm)", "K (N m/rad)", "(1)" for a ratio), legends outside the data, lengths in mm.
 
 Examples
 --------
@@ -116,12 +116,21 @@ def _freeze_layout(fig) -> None:
         fig.set_layout_engine(None)
 
 
-def render(fig, dpi: int = 110) -> tuple[bytes, bytes]:
-    """SVG and PNG bytes of ``fig`` (or an Axes' figure), laid out once, then closed.
+def _lay_out(fig) -> None:
+    """Run the figure's layout engine once, on its own Agg renderer, and freeze the placement it found."""
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)
+    _freeze_layout(fig)
 
-    The PNG is drawn first, on an Agg canvas, and the layout engine (constrained layout) runs inside that one
-    drawing; the layout is then frozen, so that the SVG shows the same placement and costs one drawing more,
-    not a second layout. A figure held by pyplot is closed; one from :func:`new_figure` needs no closing.
+
+def render(fig, dpi: int = 110, *, png: bool = True) -> tuple[bytes, bytes | None]:
+    """SVG and (optionally) PNG bytes of ``fig`` (or an Axes' figure), laid out once, then closed.
+
+    With ``png`` the PNG is drawn first, on an Agg canvas, and the layout engine (constrained layout) runs inside
+    that one drawing; without it the layout engine runs alone. Either way the layout is then frozen, so that the
+    SVG shows the same placement and costs one drawing more, not a second layout. A figure held by pyplot is
+    closed; one from :func:`new_figure` needs no closing.
 
     Parameters
     ----------
@@ -129,25 +138,39 @@ def render(fig, dpi: int = 110) -> tuple[bytes, bytes]:
         The figure (an Axes stands for its figure); closed afterwards.
     dpi : int
         Resolution of the PNG, dots per inch.
+    png : bool
+        Also draw the PNG (an HTML report embeds the SVG only: it needs no PNG, which costs as much again).
 
     Returns
     -------
     svg : bytes
         The SVG document.
-    png : bytes
-        The PNG image.
+    png : bytes or None
+        The PNG image; None without ``png``.
+
+    Examples
+    --------
+    >>> fig = new_figure((4.0, 3.0))
+    >>> _ = fig.subplots().plot([0.0, 1.0], [0.0, 1.0])
+    >>> svg, image = render(fig, png=False)
+    >>> svg[:5], image
+    (b'<?xml', None)
     """
     fig = getattr(fig, "figure", fig)
     try:
-        png = _png(fig, dpi)
-        _freeze_layout(fig)
+        image = None
+        if png:
+            image = _png(fig, dpi)
+            _freeze_layout(fig)
+        else:
+            _lay_out(fig)
         svg = io.BytesIO()
         fig.savefig(svg, format="svg")
     finally:
         pyplot = sys.modules.get("matplotlib.pyplot")  # a figure drawn by pyplot (another module's plot)
         if pyplot is not None:
             pyplot.close(fig)
-    return svg.getvalue(), png
+    return svg.getvalue(), image
 
 
 def save_figure(fig, stem: str | Path, dpi: int = 130) -> list[Path]:

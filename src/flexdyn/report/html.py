@@ -1,7 +1,8 @@
 """A self-contained HTML report: sections of text, tables and figures, one file that needs no network.
 
 Figures are laid out once and rendered to SVG (embedded in the page as a ``data:`` URI, and written beside it
-under ``figures/``) and PNG (written under ``figures/`` from the same layout); the page has no external style
+under ``figures/``) and, when the document is asked for them (``png=True``), PNG (written under ``figures/``
+from the same layout: a second rendering of every figure, so off by default); the page has no external style
 sheet, font or script. A tiny inline script marks
 ``<body data-rendered="N" data-images="M">`` with the number of images that decoded (naturalWidth > 0) out of
 the number on the page, which is how the browser test checks what a reader sees.
@@ -72,8 +73,8 @@ class Figure:
     ----------
     name : str
         File stem under ``figures/`` and the anchor ``fig-NAME`` on the page.
-    png : bytes
-        The PNG image.
+    png : bytes or None
+        The PNG image, if one was drawn.
     svg : bytes
         The SVG document, embedded in the page as a ``data:`` URI.
     caption : str
@@ -81,25 +82,25 @@ class Figure:
     """
 
     name: str
-    png: bytes
+    png: bytes | None
     svg: bytes
     caption: str = ""
 
     @classmethod
-    def from_matplotlib(cls, fig, name: str, caption: str = "", dpi: int = 110) -> Figure:
+    def from_matplotlib(cls, fig, name: str, caption: str = "", dpi: int = 110, png: bool = True) -> Figure:
         from .figures import render
 
-        svg, png = render(fig, dpi=dpi)  # one layout for both formats; closes the figure
-        return cls(name, png, svg, caption)
+        svg, image = render(fig, dpi=dpi, png=png)  # one layout for both formats; closes the figure
+        return cls(name, image, svg, caption)
 
     def html(self) -> str:
         data = base64.b64encode(self.svg).decode("ascii")
         caption = html.escape(self.caption)
         name = html.escape(self.name)
+        png = f" <a href='figures/{name}.png'>(PNG)</a>" if self.png is not None else ""
         return (f"<figure id='fig-{name}'><img alt='{caption or name}' "
                 f"src='data:image/svg+xml;base64,{data}'><figcaption>{caption} "
-                f"<a href='figures/{name}.svg'>(SVG)</a> <a href='figures/{name}.png'>(PNG)</a></figcaption>"
-                f"</figure>")
+                f"<a href='figures/{name}.svg'>(SVG)</a>{png}</figcaption></figure>")
 
 
 @dataclass
@@ -114,11 +115,14 @@ class HtmlSection:
         Paragraphs, lists, tables and figures, in order.
     progress : callable, optional
         ``progress(stage)`` before each figure is drawn ("figure NAME").
+    png : bool
+        Also draw each figure as PNG.
     """
 
     title: str
     blocks: list[Any] = field(default_factory=list)
     progress: Callable[[str], None] | None = field(default=None, repr=False, compare=False)
+    png: bool = False
 
     def paragraph(self, text: str) -> None:
         self.blocks.append(("p", text))
@@ -154,7 +158,7 @@ class HtmlSection:
             self.items(section.assumptions, "Assumptions")
 
     def figure(self, fig, name: str, caption: str = "") -> Figure:
-        """Add a figure, rendered now (SVG and PNG, :func:`flexdyn.report.figures.render`).
+        """Add a figure, rendered now (SVG, and PNG if the document wants it: :func:`flexdyn.report.figures.render`).
 
         Parameters
         ----------
@@ -171,7 +175,7 @@ class HtmlSection:
         """
         if self.progress is not None:
             self.progress(f"figure {name}")
-        figure = Figure.from_matplotlib(fig() if callable(fig) else fig, name, caption)
+        figure = Figure.from_matplotlib(fig() if callable(fig) else fig, name, caption, png=self.png)
         self.blocks.append(figure)
         return figure
 
@@ -243,6 +247,9 @@ class HtmlDocument:
         A line under the heading (the source, the citation).
     progress : callable, optional
         ``progress(stage)`` before each figure is drawn ("figure NAME"), for a command's stages.
+    png : bool
+        Also draw every figure as PNG (``figures/NAME.png``) from the same layout; the page embeds the SVG, so
+        by default no PNG is drawn (it would cost each figure a second rendering).
 
     Attributes
     ----------
@@ -250,14 +257,16 @@ class HtmlDocument:
         The sections added with :meth:`section`, in order (the table of contents).
     """
 
-    def __init__(self, title: str, subtitle: str = "", progress: Callable[[str], None] | None = None):
+    def __init__(self, title: str, subtitle: str = "", progress: Callable[[str], None] | None = None,
+                 png: bool = False):
         self.title = title
         self.subtitle = subtitle
         self.progress = progress
+        self.png = png
         self.sections: list[HtmlSection] = []
 
     def section(self, title: str) -> HtmlSection:
-        section = HtmlSection(title, progress=self.progress)
+        section = HtmlSection(title, progress=self.progress, png=self.png)
         self.sections.append(section)
         return section
 
@@ -277,12 +286,14 @@ class HtmlDocument:
         return [f for s in self.sections for f in s.figures]
 
     def write(self, folder: str | Path, data: dict | None = None, name: str = "report.html") -> Path:
-        """Write ``name``, ``results.json`` (when ``data`` is given) and ``figures/*.svg|png`` into ``folder``."""
+        """Write ``name``, ``results.json`` (when ``data`` is given) and ``figures/*.svg`` (and ``.png``, if drawn)
+        into ``folder``."""
         folder = Path(folder)
         (folder / "figures").mkdir(parents=True, exist_ok=True)
         for figure in self.figures:
             (folder / "figures" / f"{figure.name}.svg").write_bytes(figure.svg)
-            (folder / "figures" / f"{figure.name}.png").write_bytes(figure.png)
+            if figure.png is not None:
+                (folder / "figures" / f"{figure.name}.png").write_bytes(figure.png)
         if data is not None:
             write_json(folder / "results.json", data)
         path = folder / name

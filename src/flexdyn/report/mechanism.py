@@ -489,7 +489,7 @@ def versions_section(doc: HtmlDocument, found: dict | None = None) -> dict:
     return found
 
 
-def mechanism_document(comparison, progress=None) -> tuple[HtmlDocument, dict]:
+def mechanism_document(comparison, progress=None, png: bool = False) -> tuple[HtmlDocument, dict]:
     """The report of a :class:`~flexdyn.compare.study.MechanismComparison` and its JSON data.
 
     The sections: a summary, the mechanism (drawing, bodies, hinges, ports), hinge stiffness by every model,
@@ -503,6 +503,8 @@ def mechanism_document(comparison, progress=None) -> tuple[HtmlDocument, dict]:
         From :func:`flexdyn.compare.study.compare_mechanism`.
     progress : callable, optional
         ``progress(stage)`` before each figure is drawn ("figure NAME").
+    png : bool
+        Also draw every figure as PNG (the page embeds the SVG).
 
     Returns
     -------
@@ -515,7 +517,7 @@ def mechanism_document(comparison, progress=None) -> tuple[HtmlDocument, dict]:
     mech = comparison.mechanism
     doc = HtmlDocument(f"flexdyn report: {mech.name}",
                        f"Comparison of methods from {mech.source}: PRB, FE, time integration and measurement.",
-                       progress=progress)
+                       progress=progress, png=png)
     summary = doc.section("Summary")
     lines = []
     for entry in comparison.modes.rows()[:3]:
@@ -548,7 +550,7 @@ def mechanism_document(comparison, progress=None) -> tuple[HtmlDocument, dict]:
     return doc, data
 
 
-def write_mechanism_report(comparison, folder: str | Path, progress=None) -> Path:
+def write_mechanism_report(comparison, folder: str | Path, progress=None, png: bool = False) -> Path:
     """Write ``report.html``, ``results.json`` and ``figures/`` for ``comparison`` into ``folder``.
 
     Parameters
@@ -560,13 +562,15 @@ def write_mechanism_report(comparison, folder: str | Path, progress=None) -> Pat
         write into :func:`flexdyn.outputs.output_folder`'s staging folder.
     progress : callable, optional
         ``progress(stage)`` before each figure is drawn ("figure NAME") and before the files are written.
+    png : bool
+        Also write every figure as ``figures/NAME.png`` (the SVG is always written, and embedded in the page).
 
     Returns
     -------
     Path
         The ``report.html`` written.
     """
-    doc, data = mechanism_document(comparison, progress)
+    doc, data = mechanism_document(comparison, progress, png=png)
     if progress is not None:
         progress("report.html, results.json and figures/")
     return doc.write(folder, data)
