@@ -107,10 +107,20 @@ def test_compliance_model_stress_is_the_root_stress():
     mech = fd.load(str(LEAF_FILE), hinge_model="compliance")
     st = fd.prb.static(fd.prb.build(mech), force=1.0)
     assert st.hinge_stresses["leaf"] == pytest.approx(ROOT_STRESS, rel=1e-6)
-    # the pin model's centre moment K theta = F d: 6 x 16 mN m / (b t^2) = 120 MPa (quoted in docs/prb.md; the
-    # xfail below wants the root's 150 once the pin carries its shear)
-    pin = fd.prb.static(fd.prb.build(fd.load(str(LEAF_FILE))), force=1.0)
-    assert pin.hinge_stresses["leaf"] == pytest.approx(ROOT_STRESS * 16 / 20, rel=1e-6)
+    # the centre moment alone, F d = 16 mN m, would give 6 x 16 mN m / (b t^2) = 120 MPa, low by l / (2 d + l)
+    forces = st.details["hinge_forces"]["leaf"]
+    assert abs(forces["moment"]) == pytest.approx(16e-3, rel=1e-6)
+    assert abs(forces["shear"]) == pytest.approx(1.0, rel=1e-6)
+
+
+def test_prb_pin_stress_is_the_root_stress():
+    # The pin carries the joint's force (here F sideways: shear V = F, no axial force) besides K theta = F d, so
+    # the leaf's stress is the root's 6 F (d + l/2) / (b t^2): rigid-body statics, exact up to round-off (1e-9).
+    st = fd.prb.static(fd.prb.build(fd.load(str(LEAF_FILE))), force=1.0)
+    assert st.hinge_stresses["leaf"] == pytest.approx(ROOT_STRESS, rel=1e-9)
+    forces = st.details["hinge_forces"]["leaf"]
+    assert abs(forces["moment"]) == pytest.approx(16e-3, rel=1e-9)  # K theta = F d, d = l/2 + P = 16 mm
+    assert abs(forces["shear"]) == pytest.approx(1.0, rel=1e-9) and abs(forces["axial"]) < 1e-9
 
 
 def test_fe_closed_form_column_is_the_root_stress(leaf_fe):
@@ -118,10 +128,3 @@ def test_fe_closed_form_column_is_the_root_stress(leaf_fe):
     # leaf), 150.8 MPa now; 2 % as for the section forces above.
     _, _, result = leaf_fe
     assert result.details["neck"]["leaf"]["closed_form"] == pytest.approx(ROOT_STRESS, rel=0.02)
-
-
-@pytest.mark.xfail(strict=True, reason="prb.static's pin model passes no shear to hinge_stress (only K theta at the "
-                   "centre: 120 MPa): fix in src/flexdyn/prb/static.py (H17 report)")
-def test_prb_pin_stress_is_the_root_stress():
-    st = fd.prb.static(fd.prb.build(fd.load(str(LEAF_FILE))), force=1.0)
-    assert st.hinge_stresses["leaf"] == pytest.approx(ROOT_STRESS, rel=1e-6)

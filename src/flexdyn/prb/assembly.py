@@ -124,6 +124,12 @@ class LinearModel:
         The pieces of M and K on ``q`` (for the J_eq and K_eq breakdown).
     hinge_elements : dict
         Compliance model only: ``name -> (D, K_e, length)`` with ``D`` on ``z`` (element deformation).
+    joint_rows : dict of str to (2, m) ndarray
+        PRB model only: each hinge's revolute constraint on the full body coordinates ``q``, the gap opened at its
+        neck centre (point on A minus point on B), m; the joint's force on A is ``lambda`` and on B ``-lambda``
+        where ``K_full q - f = J^T lambda``.
+    full_port_rows : dict of str to (m,) ndarray
+        Each port's row on the full body coordinates ``q`` (``ports[p] = full_port_rows[p] @ basis``).
     damping : str
         How C was made.
     assumptions : tuple of str
@@ -151,6 +157,8 @@ class LinearModel:
     assumptions: tuple[str, ...] = ()
     details: dict[str, Any] = field(default_factory=dict)
     fe_hinges: str | None = None
+    joint_rows: dict[str, np.ndarray] = field(default_factory=dict)
+    full_port_rows: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def dof(self) -> int:
@@ -249,7 +257,7 @@ class _HingeParts:
     dampers: tuple[tuple[np.ndarray, float], ...]
     rotation_rows: dict[str, np.ndarray]
     stiffness: dict[str, float]
-    constraints: tuple[np.ndarray, ...]
+    constraints: dict[str, np.ndarray]
     elements: dict[str, tuple[np.ndarray, np.ndarray, float]]
     compliance_models: frozenset[str]
     notes: tuple[str, ...]
@@ -321,7 +329,8 @@ def build(mechanism, hinge_model: str | None = None, coordinates: list[str] | No
         full_coordinates=layout.names, body_offsets=layout.offsets, mass_parts=tuple(mass_parts),
         spring_parts=springs,
         hinge_elements={h: (D @ basis, K_e, length) for h, (D, K_e, length) in hinges.elements.items()},
-        damping=damping_text, assumptions=assumptions,
+        damping=damping_text, assumptions=assumptions, joint_rows=dict(hinges.constraints),
+        full_port_rows=port_rows,
         details={"constraint_count": len(hinges.constraints) * 2, "full_dof": layout.size,
                  "C_dampers": C_dampers},
     )
@@ -350,7 +359,7 @@ def _hinge_parts(mechanism, layout: _Layout, hinge_model: str) -> _HingeParts:
     dampers: list[tuple[np.ndarray, float]] = []
     rotation_rows: dict[str, np.ndarray] = {}
     stiffness: dict[str, float] = {}
-    constraints: list[np.ndarray] = []
+    constraints: dict[str, np.ndarray] = {}
     elements: dict[str, tuple[np.ndarray, np.ndarray, float]] = {}
     models: set[str] = set()
     notes: list[str] = []
@@ -368,7 +377,7 @@ def _hinge_parts(mechanism, layout: _Layout, hinge_model: str) -> _HingeParts:
             k = hinge_stiffness(hinge, mechanism)
             stiffness[hinge.name] = k
             springs.append(SpringPart(f"hinge {hinge.name}", row, k))
-            constraints.append(layout.pair_rows(a, b, revolute_rows(hinge.at, refs[a], refs[b])))
+            constraints[hinge.name] = layout.pair_rows(a, b, revolute_rows(hinge.at, refs[a], refs[b]))
         else:
             if hinge_model in FE_HINGE_MODELS:
                 matrix, length, used = given_compliance(hinge, hinge_model)
@@ -383,7 +392,7 @@ def _hinge_parts(mechanism, layout: _Layout, hinge_model: str) -> _HingeParts:
             D, K_e = compliance_element(matrix, length, hinge.axis, hinge.at, refs[a], refs[b])
             elements[hinge.name] = (layout.pair_rows(a, b, D), K_e, length)
     return _HingeParts(springs=tuple(springs), dampers=tuple(dampers), rotation_rows=rotation_rows,
-                       stiffness=stiffness, constraints=tuple(constraints), elements=elements,
+                       stiffness=stiffness, constraints=constraints, elements=elements,
                        compliance_models=frozenset(models), notes=tuple(dict.fromkeys(notes)))
 
 
@@ -418,7 +427,7 @@ def _prb_coordinates(mechanism, layout: _Layout, hinges: _HingeParts, port_rows:
                      coordinates: list[str] | None) -> _Coordinates:
     """The null space of the joint constraints, expressed in hinge rotations and port motions that span it
     (``coordinates`` when given), else in anonymous ``z1, z2, ...``."""
-    jacobian = np.vstack(hinges.constraints) if hinges.constraints else np.zeros((0, layout.size))
+    jacobian = np.vstack(list(hinges.constraints.values())) if hinges.constraints else np.zeros((0, layout.size))
     N = null_space(jacobian)
     if N.shape[1] == 0:
         raise InputError(f"mechanism '{mechanism.name}': the joints lock every body (0 degrees of freedom)")

@@ -2,9 +2,11 @@
 
 With ``G = A K^-1 A^T`` the port compliance matrix (``A`` the port rows), the stiffness at port p with every
 other port free is ``1 / G_pp`` and the displacement amplification from input i to output o is ``G_oi / G_ii``.
-Hinge stresses: the bending moment at the neck centre (``K theta`` for the PRB; from the element forces for the
-compliance model, with the axial force) through the hinge library's stress function; in the compliance model
-also the nominal beam stress along the hinge, where the shear force makes the moment vary (an S-bent hinge).
+Hinge stresses: each hinge's internal forces at its neck centre (bending moment M_c, shear V, axial N) through
+the hinge library's stress function, which takes the largest stress along the hinge, M(x) = M_c + V x (the root
+of a leaf, the ends of a hinge bent in an S). The compliance model has them from its elements' end forces; the
+pin model has M_c = K theta from its spring and V, N from the joint's force, which the equilibrium of the rigid
+bodies gives: ``K_full q - f = J^T lambda`` on the full body coordinates (``J`` the joints' rows).
 The stroke at a port is the displacement there when the first hinge reaches its allowable stress
 ``yield / safety_factor``.
 
@@ -58,8 +60,10 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
     StaticResult
         ``port_stiffness`` (N/m), ``amplification[(input, port)]``, ``hinge_rotations`` (rad) and
         ``hinge_stresses`` (Pa) under the load case, ``stroke`` (m) at every port, ``load``, and in ``details``
-        every port's displacement (m), the port compliance matrix (m/N) and the hinges' allowable rotations
-        (rad).
+        every port's displacement (m), the port compliance matrix (m/N), the hinges' allowable rotations under a
+        pure moment (rad) and ``hinge_forces``: each hinge's ``moment`` (N m), ``shear`` and ``axial`` force (N,
+        tension positive) at its neck centre, in its frame (x along its axis from body A to body B), the loads
+        body B puts on it, so that the moment along it is ``moment + shear x``.
 
     Raises
     ------
@@ -84,10 +88,11 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
     input_port = _input_port(model, input_port)
     compliance = _Compliance.of(model)
     q = _deflection(model, compliance, input_port, force, loads)
-    stresses, allowable, notes = _hinge_stresses(model, q, safety_factor)
+    stresses, allowable, internal, notes = _hinge_stresses(model, q, loads or {input_port: force}, safety_factor)
     assumptions = (*model.assumptions,
-                   "stresses: maximum bending stress at the neck (stress concentration per the hinge library), "
-                   "plus the axial stress in the compliance model", *notes)
+                   "stresses: the largest bending and axial stress along each hinge from its moment, shear and "
+                   "axial force at the neck centre (stress concentration per the hinge library at the neck; "
+                   "prb: K theta and the joint's force from the bodies' equilibrium)", *notes)
     return StaticResult(port_stiffness=compliance.port_stiffness(), amplification=compliance.amplification(input_port),
                         hinge_rotations={h: float(row @ q) for h, row in model.hinge_rotations.items()},
                         hinge_stresses=stresses, stroke=_stroke(model, compliance, allowable),
@@ -95,7 +100,8 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
                         assumptions=assumptions,
                         details={"displacements": {p: float(model.ports[p] @ q) for p in compliance.ports},
                                  "port_compliance": compliance.table(),
-                                 "allowable_rotation": _allowable_rotations(model, allowable)},
+                                 "allowable_rotation": _allowable_rotations(model, allowable),
+                                 "hinge_forces": internal},
                         deflection=q, source_model=model)
 
 
@@ -164,27 +170,36 @@ def _deflection(model, compliance: _Compliance, input_port: str, force: float, l
     return sum(compliance.flex[:, compliance.ports.index(p)] * float(f) for p, f in loads.items())
 
 
-def _hinge_stresses(model, q: np.ndarray, safety_factor: float):
-    """Stress of every hinge under ``q``, Pa, its allowable stress, Pa, and a note for each hinge without one."""
-    stresses, allowable, notes = {}, {}, []
+def _hinge_stresses(model, q: np.ndarray, forces: dict[str, float], safety_factor: float):
+    """Stress of every hinge under ``q`` (the port ``forces``), Pa, its allowable stress, Pa, its internal
+    forces at the neck centre, and a note for each hinge without a stress."""
+    stresses, allowable, internal, notes = {}, {}, {}, []
+    joints = _Joints.of(model)
     for name in model.hinge_rotations:
-        stress = _stress(model, name, q)
+        loads = _loads(model, name, q, joints.forces(q, forces))
+        internal[name] = dict(zip(("moment", "shear", "axial"), loads, strict=True))
+        stress = _stress(model, name, loads)
         if stress is None:
             notes.append(f"hinge '{name}': no profile or no yield strength, so no stress or stroke limit")
             continue
         stresses[name] = stress
         allowable[name] = model.mechanism.material.yield_strength / safety_factor
-    return stresses, allowable, notes
+    return stresses, allowable, internal, notes
 
 
 def _stroke(model, compliance: _Compliance, allowable: dict[str, float]) -> dict[str, float]:
-    """Displacement at each port, loaded alone, when the first hinge reaches its allowable stress, m."""
+    """Displacement at each port, loaded alone, when the first hinge reaches its allowable stress, m.
+
+    The stress is the full one (bending with the hinge's shear, and the axial stress) under a unit load at the
+    port, so the stroke scales it to the allowable."""
     stroke = {}
     if not allowable:
         return stroke
+    joints = _Joints.of(model)
     for k, p in enumerate(compliance.ports):
         unit = compliance.flex[:, k]
-        worst = max(_stress(model, h, unit) / allowable[h] for h in allowable)
+        reactions = joints.forces(unit, {p: 1.0})
+        worst = max(_stress(model, h, _loads(model, h, unit, reactions)) / allowable[h] for h in allowable)
         if worst > 0:
             stroke[p] = float(compliance.G[k, k] / worst)
     return stroke
@@ -199,35 +214,74 @@ def _load_case(model, input_port: str, force: float, safety_factor: float, loads
                    "allowable_stress": yield_strength / safety_factor if yield_strength else None}
 
 
-def _loads(model, name: str, q: np.ndarray) -> tuple[float, float]:
-    """Bending moment at the neck centre and axial force of hinge ``name`` for coordinates ``q``."""
+@dataclass(frozen=True, eq=False)
+class _Joints:
+    """The PRB's joint forces from the equilibrium of its rigid bodies, ``K_full q_full - f = J^T lambda``.
+
+    ``q_full = basis @ q`` are the body coordinates, ``K_full`` the springs on them, ``f`` the port forces and
+    ``J`` the revolute rows of every joint (:attr:`LinearModel.joint_rows`): ``lambda`` is the force of each
+    joint on body A, ``-lambda`` on body B. Least squares: the residual is in the range of ``J^T`` because ``q``
+    solves the reduced equations; with redundant joints (``J`` rank deficient) the split is the least-norm one.
+    Empty for the compliance and lumped models (no joints).
+    """
+
+    names: tuple[str, ...]
+    solve: np.ndarray  # pinv(J^T): lambda = solve @ (K_full q_full - f)
+    K_full: np.ndarray
+    model: object
+
+    @classmethod
+    def of(cls, model) -> _Joints:
+        names = tuple(h for h in model.joint_rows if h in model.hinge_rotations)
+        if model.hinge_model != "prb" or not names:
+            return cls((), np.zeros((0, 0)), np.zeros((0, 0)), model)
+        J = np.vstack([model.joint_rows[h] for h in names])
+        K_full = sum(p.stiffness * np.outer(p.row, p.row) for p in model.spring_parts)
+        return cls(names, np.linalg.pinv(J.T), K_full, model)
+
+    def forces(self, q: np.ndarray, port_forces: dict[str, float]) -> dict[str, np.ndarray]:
+        """Force (F_x, F_y) of each joint on its body B (the hinge's ``+l/2`` end), global frame, N."""
+        if not self.names:
+            return {}
+        residual = self.K_full @ (self.model.basis @ q)
+        for port, force in port_forces.items():
+            residual = residual - self.model.full_port_rows[port] * float(force)
+        lam = self.solve @ residual
+        return {h: -lam[2 * i:2 * i + 2] for i, h in enumerate(self.names)}
+
+
+def _loads(model, name: str, q: np.ndarray, reactions: dict[str, np.ndarray]) -> tuple[float, float, float]:
+    """Bending moment M_c, shear force V = dM/dx and axial force N of hinge ``name`` at its neck centre.
+
+    x runs along the hinge axis from the neck centre, so the moment along the hinge is M(x) = M_c + V x. The
+    compliance elements give them from their end forces; the pin model from its spring (M_c = K theta) and the
+    joint's force on body B (``reactions``, :class:`_Joints`) turned into the hinge frame."""
     if model.hinge_elements:  # compliance elements (beam or FE matrices)
         D, K_e, length = model.hinge_elements[name]
         fx, fy, mz = K_e @ (D @ q)
         # The free-end loads (F_x, F_y, M_z) carried back to the neck centre, l/2 towards the clamp.
-        return float(mz + fy * length / 2), float(fx)
-    return float(model.hinge_stiffness[name] * (model.hinge_rotations[name] @ q)), 0.0
+        return float(mz + fy * length / 2), float(-fy), float(fx)
+    moment = float(model.hinge_stiffness[name] * (model.hinge_rotations[name] @ q))
+    if name not in reactions:
+        return moment, 0.0, 0.0
+    # As for the compliance element, the loads body B puts on the hinge (its +l/2 end): the spring's K theta and
+    # -F at the centre, F the joint's force on B, carried to the section at x e: M(x) = K theta + x (e x F)_z;
+    # the axial force -F . e, tension positive.
+    axis = float(model.mechanism.hinge(name).axis)
+    e = np.array([np.cos(axis), np.sin(axis)])
+    force = reactions[name]
+    return moment, float(e[0] * force[1] - e[1] * force[0]), float(-(force @ e))
 
 
-def _stress(model, name: str, q: np.ndarray) -> float | None:
+def _stress(model, name: str, loads: tuple[float, float, float]) -> float | None:
+    """Peak stress along hinge ``name`` under its internal ``loads`` (:func:`_loads`), Pa; None without a
+    profile or a yield strength."""
     mech = model.mechanism
     hinge = mech.hinge(name)
     if hinge.profile is None or mech.material.yield_strength is None:
         return None
-    moment, axial = _loads(model, name, q)
-    at_neck = hinge_stress(hinge.profile, moment, axial, mech.thickness)
-    if not model.hinge_elements:
-        return at_neck
-    # A hinge guided at both ends (parallelogram, clamped-clamped) bends in an S: the moment vanishes at the neck
-    # centre and peaks towards the ends, where the section is thicker. Beam stress along the hinge, M(x) =
-    # M_c - F_y x (x from the neck centre towards the free end), nominal (K_t belongs to the neck).
-    _, K_e, length = model.hinge_elements[name]
-    fy = float((K_e @ (model.hinge_elements[name][0] @ q))[1])
-    x = np.linspace(-length / 2, length / 2, 201)
-    h = np.asarray(hinge.profile.thickness(x), dtype=float)
-    b = mech.thickness
-    along = np.abs(moment - fy * x) * 6.0 / (b * h**2) + abs(axial) / (b * h)
-    return float(max(at_neck, along.max()))
+    moment, shear, axial = loads
+    return hinge_stress(hinge.profile, moment, axial, mech.thickness, shear=shear)
 
 
 def _allowable_rotations(model, allowable: dict[str, float]) -> dict[str, float]:

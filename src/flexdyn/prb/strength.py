@@ -1,10 +1,11 @@
 """Peak normal stress in a hinge for a bending moment, a shear force and an axial force at its neck centre.
 
 ``sigma = K_t 6 |M| / (b t^2) + |N| / (b t)`` at the thinnest section (the bending part from
-:func:`flexdyn.hinges.max_stress`, its default stress-concentration model; the axial part nominal: the compliance
-hinge model carries axial force, the PRB has none), and, with a shear force V, the largest beam stress
-``|N| / (b h) + 6 |M + V x| / (b h^2)`` along the hinge (:func:`flexdyn.hinges.strength.peak_stress`): the
-root of a leaf, where the moment is largest.
+:func:`flexdyn.hinges.max_stress`, its default stress-concentration model; the axial part nominal), and, with a
+shear force V, the largest beam stress ``|N| / (b h) + 6 |M + V x| / (b h^2)`` along the hinge
+(:func:`flexdyn.hinges.strength.peak_stress`): the root of a leaf, where the moment is largest.
+:func:`flexdyn.prb.static` passes both hinge models' internal forces: the compliance elements' end forces, and
+for the pin model K theta with the joint's force from the bodies' equilibrium.
 
 Examples
 --------
