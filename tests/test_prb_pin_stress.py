@@ -165,3 +165,28 @@ def test_several_port_loads_and_the_lumped_model():
             assert value == pytest.approx(left[name][key] + out[name][key], rel=1e-9, abs=1e-12)
     lumped = fd.prb.static(fd.prb.build(fd.load_example("paper-lumped")))
     assert all(f["shear"] == 0.0 and f["axial"] == 0.0 for f in lumped.details["hinge_forces"].values())
+
+
+def test_redundant_joints_split_like_equal_legs():
+    # Three legs under one stage (tests/mechanisms/three-leg-stage.toml): the joints' 12 rows have rank 11, the
+    # legs' axial forces are indeterminate in the pin model, and the least-norm split removes the self-stress
+    # (1 : -2 : 1), which for three equal legs is the split of equal axial stiffness: the middle leg carries none,
+    # the outer ones N = (F h - |sum of the feet's moments|) / (2 x 25 mm) (moment balance about the feet,
+    # h = 53 mm), to 1e-9. The compliance model shares them by the hinges' stiffness: 1e-3 (measured 6e-5 on N, 1e-4 on
+    # the stresses). The assumptions say so.
+    mech = fd.load(str(Path(__file__).parent / "mechanisms" / "three-leg-stage.toml"))
+    pin = fd.prb.static(fd.prb.build(mech), force=1.0)
+    beam = fd.prb.static(fd.prb.build(mech, hinge_model="compliance"), force=1.0)
+    forces = pin.details["hinge_forces"]
+    feet = sum(forces[f"{leg} foot"]["moment"] for leg in ("left", "middle", "right"))
+    expected = (1.0 * 53e-3 + feet) / 50e-3  # the feet's moments (< 0 here) act against the overturning one
+    assert forces["left foot"]["axial"] == pytest.approx(expected, rel=1e-9)
+    assert forces["right head"]["axial"] == pytest.approx(-expected, rel=1e-9)
+    assert abs(forces["middle foot"]["axial"]) < 1e-9 * expected
+    for name, stress in pin.hinge_stresses.items():
+        assert abs(forces[name]["shear"]) == pytest.approx(1 / 3, rel=1e-9)  # 2 K theta / L per equal leg
+        assert forces[name]["axial"] == pytest.approx(beam.details["hinge_forces"][name]["axial"], rel=1e-3,
+                                                      abs=1e-9)
+        assert stress == pytest.approx(beam.hinge_stresses[name], rel=1e-3)
+    assert any("1 of the joints' 12 constraints are redundant" in a for a in pin.assumptions)
+    assert not any("redundant" in a for a in fd.prb.static(fd.prb.build(fd.load_example("parallelogram"))).assumptions)

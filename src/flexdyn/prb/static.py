@@ -175,6 +175,11 @@ def _hinge_stresses(model, q: np.ndarray, forces: dict[str, float], safety_facto
     forces at the neck centre, and a note for each hinge without a stress."""
     stresses, allowable, internal, notes = {}, {}, {}, []
     joints = _Joints.of(model)
+    if joints.redundant:
+        notes.append(f"prb: {joints.redundant} of the joints' {2 * len(joints.names)} constraints are redundant (a "
+                     "closed loop with a link more than it needs), so the joint forces are statically "
+                     "indeterminate; the least-norm split is used (the compliance hinge model shares them by the "
+                     "hinges' stiffness)")
     for name in model.hinge_rotations:
         loads = _loads(model, name, q, joints.forces(q, forces))
         internal[name] = dict(zip(("moment", "shear", "axial"), loads, strict=True))
@@ -229,6 +234,7 @@ class _Joints:
     solve: np.ndarray  # pinv(J^T): lambda = solve @ (K_full q_full - f)
     K_full: np.ndarray
     model: object
+    redundant: int = 0  # constraint rows minus the rank of J
 
     @classmethod
     def of(cls, model) -> _Joints:
@@ -237,7 +243,7 @@ class _Joints:
             return cls((), np.zeros((0, 0)), np.zeros((0, 0)), model)
         J = np.vstack([model.joint_rows[h] for h in names])
         K_full = sum(p.stiffness * np.outer(p.row, p.row) for p in model.spring_parts)
-        return cls(names, np.linalg.pinv(J.T), K_full, model)
+        return cls(names, np.linalg.pinv(J.T), K_full, model, J.shape[0] - int(np.linalg.matrix_rank(J)))
 
     def forces(self, q: np.ndarray, port_forces: dict[str, float]) -> dict[str, np.ndarray]:
         """Force (F_x, F_y) of each joint on its body B (the hinge's ``+l/2`` end), global frame, N."""
