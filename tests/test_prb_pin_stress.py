@@ -190,3 +190,38 @@ def test_redundant_joints_split_like_equal_legs():
         assert stress == pytest.approx(beam.hinge_stresses[name], rel=1e-3)
     assert any("1 of the joints' 12 constraints are redundant" in a for a in pin.assumptions)
     assert not any("redundant" in a for a in fd.prb.static(fd.prb.build(fd.load_example("parallelogram"))).assumptions)
+
+
+DOCS = Path(__file__).parents[1] / "docs" / "prb.md"
+SOURCES = {"upright-leaf-cantilever": Path(__file__).parent / "mechanisms" / "upright-leaf-cantilever.toml",
+           "elbow-filleted-offaxis": ELBOW_FILE}
+
+
+def _docs_rows():
+    """The rows of docs/prb.md's pin-stress table (bench/prb_pin_stress.py --docs): case, port, hinge, numbers."""
+    lines = DOCS.read_text(encoding="utf-8").splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("| case, 1 N at | hinge | centre moment"))
+    for line in lines[start + 2:]:
+        if not line.startswith("| `"):
+            return
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        name, port = cells[0].split(", ")
+        yield name.strip("`"), port, cells[1], [float(c) for c in cells[2:5]], cells[7].split(" / ")
+
+
+def test_docs_table_matches_the_pin_and_compliance_models():
+    # The PRB columns of the table docs/prb.md quotes, recomputed (the FE columns are bench/prb_pin_stress.py's):
+    # printed to 4 significant digits, so rel 5e-4.
+    rows = list(_docs_rows())
+    assert len(rows) >= 7
+    for name, port, hinge, (centre, pin, beam), strokes in rows:
+        source = SOURCES.get(name)
+        mech = fd.load(str(source)) if source else fd.load_example(name)
+        st = fd.prb.static(fd.prb.build(mech), input_port=port, force=1.0)
+        compliance = fd.prb.static(fd.prb.build(mech, hinge_model="compliance"), input_port=port, force=1.0)
+        moment = st.details["hinge_forces"][hinge]["moment"]
+        got = [hinge_stress(mech.hinge(hinge).profile, moment, 0.0, mech.thickness), st.hinge_stresses[hinge],
+               compliance.hinge_stresses[hinge]]
+        assert [g / 1e6 for g in got] == pytest.approx([centre, pin, beam], rel=5e-4), (name, port)
+        assert st.stroke[port] * 1e6 == pytest.approx(float(strokes[1]), rel=5e-4), (name, port)
+        assert compliance.stroke[port] * 1e6 == pytest.approx(float(strokes[2]), rel=5e-4), (name, port)
