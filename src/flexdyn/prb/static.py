@@ -88,14 +88,16 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
     input_port = _input_port(model, input_port)
     compliance = _Compliance.of(model)
     q = _deflection(model, compliance, input_port, force, loads)
-    stresses, allowable, internal, notes = _hinge_stresses(model, q, loads or {input_port: force}, safety_factor)
+    joints = _Joints.of(model)
+    stresses, allowable, internal, notes = _hinge_stresses(model, joints, q, loads or {input_port: force},
+                                                           safety_factor)
     assumptions = (*model.assumptions,
                    "stresses: the largest bending and axial stress along each hinge from its moment, shear and "
                    "axial force at the neck centre (stress concentration per the hinge library at the neck; "
                    "prb: K theta and the joint's force from the bodies' equilibrium)", *notes)
     return StaticResult(port_stiffness=compliance.port_stiffness(), amplification=compliance.amplification(input_port),
                         hinge_rotations={h: float(row @ q) for h, row in model.hinge_rotations.items()},
-                        hinge_stresses=stresses, stroke=_stroke(model, compliance, allowable),
+                        hinge_stresses=stresses, stroke=_stroke(model, compliance, joints, allowable),
                         load=_load_case(model, input_port, force, safety_factor, loads), model=model.hinge_model,
                         assumptions=assumptions,
                         details={"displacements": {p: float(model.ports[p] @ q) for p in compliance.ports},
@@ -170,11 +172,10 @@ def _deflection(model, compliance: _Compliance, input_port: str, force: float, l
     return sum(compliance.flex[:, compliance.ports.index(p)] * float(f) for p, f in loads.items())
 
 
-def _hinge_stresses(model, q: np.ndarray, forces: dict[str, float], safety_factor: float):
+def _hinge_stresses(model, joints: _Joints, q: np.ndarray, forces: dict[str, float], safety_factor: float):
     """Stress of every hinge under ``q`` (the port ``forces``), Pa, its allowable stress, Pa, its internal
     forces at the neck centre, and a note for each hinge without a stress."""
     stresses, allowable, internal, notes = {}, {}, {}, []
-    joints = _Joints.of(model)
     if joints.redundant:
         notes.append(f"prb: {joints.redundant} of the joints' {2 * len(joints.names)} constraints are redundant (a "
                      "closed loop with a link more than it needs), so the joint forces are statically "
@@ -192,7 +193,7 @@ def _hinge_stresses(model, q: np.ndarray, forces: dict[str, float], safety_facto
     return stresses, allowable, internal, notes
 
 
-def _stroke(model, compliance: _Compliance, allowable: dict[str, float]) -> dict[str, float]:
+def _stroke(model, compliance: _Compliance, joints: _Joints, allowable: dict[str, float]) -> dict[str, float]:
     """Displacement at each port, loaded alone, when the first hinge reaches its allowable stress, m.
 
     The stress is the full one (bending with the hinge's shear, and the axial stress) under a unit load at the
@@ -200,7 +201,6 @@ def _stroke(model, compliance: _Compliance, allowable: dict[str, float]) -> dict
     stroke = {}
     if not allowable:
         return stroke
-    joints = _Joints.of(model)
     for k, p in enumerate(compliance.ports):
         unit = compliance.flex[:, k]
         reactions = joints.forces(unit, {p: 1.0})
