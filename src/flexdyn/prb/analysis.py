@@ -99,6 +99,7 @@ class PRBAnalysis:
                 "load": st.load, "port_stiffness": st.port_stiffness,
                 "amplification": {f"{i}->{o}": v for (i, o), v in st.amplification.items()},
                 "hinge_rotations": st.hinge_rotations, "hinge_stresses": st.hinge_stresses,
+                "hinge_forces": st.details["hinge_forces"],
                 "stroke": st.stroke, "allowable_rotation": st.details["allowable_rotation"],
             }
         return data
@@ -133,21 +134,11 @@ def analyze(mech, hinge_model: str | None = None, safety_factor: float = 2.0, *,
         assumptions.append(f"{what} does not apply: a [lumped] description has no drawn hinges, so its lumped "
                            "model was used")
     real_ports = [p for p in model.ports if model.port_units[p] == "m"]
-    flat = [f"'{h.name}'" for h in mech.hinges if h.profile is not None and h.profile.type in _FLAT_NECKS]
-    if flat and real_ports and model.hinge_model == "prb":
-        said = (names or {}).get("hinge_model", "hinge_model")
-        assumptions.append(f"hinge{'s' if len(flat) > 1 else ''} {', '.join(flat)}: the stress is the bending at "
-                           "the neck centre; along a flat neck the moment grows toward one end by the shear force "
-                           "times the half length, which the revolute joint does not carry, so the stress there is "
-                           f"higher and the stroke smaller (docs/prb.md); {said} compliance gives the peak")
     modes = modal(model)
     return PRBAnalysis(model, modes, equivalent(model) if model.dof == 1 else None,
                        static(model, safety_factor=safety_factor) if real_ports else None, tuple(assumptions),
                        model_warnings(model, modes, names))
 
-
-#: Contours whose thinnest section is a length, not a point: the peak bending stress is at one end of it.
-_FLAT_NECKS = ("leaf", "corner-filleted")
 
 #: Beyond this relative difference a warning says the PRB's hinge stiffness or its revolute joints are off.
 WARN_ABOVE = 0.05

@@ -456,8 +456,9 @@ def statics_section(doc: HtmlDocument, comparison) -> dict:
                       notes=["FE: the largest stress over the notch, at the elements' nodes; closed form: K_t 6 |M| / "
                              "(b t^2) + |N| / (b t) with the FE section forces at the thinnest section (the "
                              "axial part without a concentration factor)",
-                             "PRB: the bending stress from the hinge moment (revolute model: K theta; compliance "
-                             "model: with the axial force)"])
+                             "PRB: the largest stress along the hinge from its moment, shear and axial force at "
+                             "the neck centre (revolute model: K theta and the joint force from the bodies' "
+                             "equilibrium; compliance model: the element's end forces)"])
     frf = comparison.output_frf()
     if not frf:
         return {}
