@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ from ..errors import InputError
 from ..outputs import check_target
 from ..units import format_number, format_share
 from ._common import console, load_mechanism, print_json, set_option
+from .report import stage_clock
 
 __all__ = ["HINGE_MODEL_CHOICES", "analysis", "analyze", "check_hinge_model", "register"]
 
@@ -33,12 +35,21 @@ def check_hinge_model(hinge_model: str | None) -> None:
         raise InputError(f"--hinge-model {hinge_model!r}: use one of {', '.join(HINGE_MODEL_CHOICES)}")
 
 
-def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0) -> tuple[dict, object, object]:
+def analysis(mech, hinge_model: str | None = None, safety_factor: float = 2.0,
+             progress: Callable[[str], None] | None = None) -> tuple[dict, object, object]:
     """Everything ``analyze`` reports (:func:`flexdyn.compare.analyze_prb`: :func:`flexdyn.prb.analyze`, with the
-    FE hinges computed for an FE hinge model), as its JSON, plus the model and the modes."""
-    from ..compare.fe_hinges import analyze_prb
+    FE hinges computed for an FE hinge model), as its JSON, plus the model and the modes; ``progress(stage)`` names
+    the FE hinge models and the PRB analysis as each begins."""
+    from .. import prb
+    from ..compare.fe_hinges import FE_HINGE_MODELS, with_fe_hinges
 
-    result = analyze_prb(mech, hinge_model, safety_factor, names={"hinge_model": "--hinge-model"})
+    say = progress or (lambda stage: None)
+    chosen = hinge_model if hinge_model is not None else mech.hinge_model
+    if chosen in FE_HINGE_MODELS and mech.lumped is None:  # analyze_prb's two steps, each a stage
+        say(f"FE hinge models of {mech.name!r} ({chosen})")
+        mech = with_fe_hinges(mech, chosen)
+    say("PRB analysis")
+    result = prb.analyze(mech, hinge_model, safety_factor, names={"hinge_model": "--hinge-model"})
     return result.to_dict(), result.model, result.modes
 
 
@@ -207,10 +218,13 @@ def analyze(
         raise InputError(f"--safety-factor {safety_factor:g}: must be a finite number >= 1 (allowable stress = "
                          "yield strength / safety factor)")
     check_target(out, "--out")  # before the work, not after
-    mech = load_mechanism(file, hinge_model=hinge_model, overrides=set_)
-    data, model, modes = analysis(mech, hinge_model, safety_factor)
-    if out is not None:
-        data["files"] = _write_outputs(out, data, model, modes)
+    with stage_clock(json_output) as clock:
+        clock(f"load {file}")
+        mech = load_mechanism(file, hinge_model=hinge_model, overrides=set_)
+        data, model, modes = analysis(mech, hinge_model, safety_factor, progress=clock)
+        if out is not None:
+            clock("figures and files")
+            data["files"] = _write_outputs(out, data, model, modes)
     if json_output:
         print_json(data)
         return

@@ -13,6 +13,7 @@ from rich.text import Text
 from ..errors import InputError
 from ..outputs import check_target, write_json
 from ._common import console, print_json
+from .report import stage_clock
 
 __all__ = ["damping", "p_text", "register"]
 
@@ -275,25 +276,27 @@ def damping(
     check_target(out, "--out")  # before the work, not after
     before_files, after_files = _split_after(list(files or []))
     band_hz = _parse_band(band)
-    try:
-        if synthetic is not None:
-            before, after = _synthetic_records(synthetic, before_files + after_files, seed, save, quiet=as_json)
-        else:
-            before, after = _file_records(before_files, after_files, channel, fs, quantity)
-        study = damping_study(before, after, method=method, band=band_hz, modes=_parse_modes(modes),
-                              interval=interval)
-    except InputError as error:
-        raise _with_flags(error) from None
-    if out is not None:
-        _write_out(out, study)
+    with stage_clock(as_json) as clock:
+        try:
+            clock("read records" if synthetic is None else "synthetic records")
+            if synthetic is not None:
+                before, after = _synthetic_records(synthetic, before_files + after_files, seed, save, quiet=as_json)
+            else:
+                before, after = _file_records(before_files, after_files, channel, fs, quantity)
+            study = damping_study(before, after, method=method, band=band_hz, modes=_parse_modes(modes),
+                                  interval=interval, progress=clock)
+        except InputError as error:
+            raise _with_flags(error) from None
+        if out is not None:
+            _write_out(out, study, clock)
     if as_json:
         print_json(study.to_dict())
         return
     _render(study, out)
 
 
-def _write_out(out: Path, study) -> None:
-    """The study's figures and ``damping.json`` into the folder ``--out`` (all or nothing)."""
+def _write_out(out: Path, study, progress) -> None:
+    """The study's figures and ``damping.json`` into the folder ``--out`` (all or nothing), a stage each."""
     import matplotlib
 
     matplotlib.use("Agg")  # files only: the identification's plots leave the backend to their caller
@@ -301,7 +304,8 @@ def _write_out(out: Path, study) -> None:
     from ..outputs import output_folder
 
     with output_folder(out, "--out") as staging:
-        study.write_figures(staging)
+        study.write_figures(staging, progress=progress)
+        progress("files")
         write_json(staging / "damping.json", study.to_dict())
 
 

@@ -20,6 +20,7 @@ C_thx_Mx), ``fe`` (FE model -> its mesh levels, DOFs, estimated discretisation e
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import typer
 from rich.markup import escape
@@ -29,6 +30,7 @@ from ..hinges import PROFILE_TYPES, HingeEvaluation, evaluate, make_profile
 from ..materials import Material, material
 from ..units import to_si
 from ._common import console, print_json
+from .report import stage_clock
 
 __all__ = ["hinge", "hinge_report", "register"]
 
@@ -120,8 +122,9 @@ def _fe_hinge(profile, chosen: Material, b: float, idealization: str):
 def hinge_report(profile_type: str, geometry: dict, b, *, material_name=None, E=None, nu=None,
                  yield_strength=None, modulus: str = "plane-stress", model: str = "quadrature",
                  kt_model: str = "roark", safety_factor=1.0, allowable_stress=None, moment=None,
-                 angle=None) -> HingeEvaluation:
-    """The options of ``flexdyn hinge`` (quantities may carry units) to :func:`flexdyn.hinges.evaluate`."""
+                 angle=None, progress: Callable[[str], None] | None = None) -> HingeEvaluation:
+    """The options of ``flexdyn hinge`` (quantities may carry units) to :func:`flexdyn.hinges.evaluate`;
+    ``progress(stage)`` names each FE hinge model as it begins (the models with a closed form are instant)."""
     key, params = _profile(profile_type, geometry)
     if b is None:
         raise InputError("missing --b, the out-of-plane width of the hinge")
@@ -132,7 +135,17 @@ def hinge_report(profile_type: str, geometry: dict, b, *, material_name=None, E=
                     safety_factor=float(to_si(safety_factor, "", name="--safety-factor")),
                     allowable_stress=_quantity(allowable_stress, "Pa", "--allowable-stress"),
                     moment=_quantity(moment, "N m", "--moment"), angle=_quantity(angle, "rad", "--angle"),
-                    notes=notes, names=_NAMES, fe=_fe_hinge)
+                    notes=notes, names=_NAMES, fe=_fe_hinge if progress is None else _announced(progress, key))
+
+
+def _announced(progress: Callable[[str], None], key: str) -> Callable:
+    """:func:`_fe_hinge` that first calls ``progress`` with the FE model it computes."""
+
+    def fe(profile, chosen: Material, b: float, idealization: str):
+        progress(f"FE hinge model of the {key} hinge ({idealization})")
+        return _fe_hinge(profile, chosen, b, idealization)
+
+    return fe
 
 
 def _print_report(data: dict) -> None:
@@ -259,10 +272,11 @@ def hinge(
     json_output: bool = typer.Option(False, "--json", help="print JSON (SI units) instead of tables"),
 ) -> None:
     """Stiffness of a notch hinge by every applicable model, its compliance matrix and its strength."""
-    result = hinge_report(profile_type, {"R": R, "t": t, "l": l, "r": r, "a": a, "c": c, "H": H}, b,
-                          material_name=material_name, E=E, nu=nu, yield_strength=yield_strength,
-                          modulus=modulus, model=model, kt_model=kt_model, safety_factor=safety_factor,
-                          allowable_stress=allowable_stress, moment=moment, angle=angle)
+    with stage_clock(json_output) as clock:
+        result = hinge_report(profile_type, {"R": R, "t": t, "l": l, "r": r, "a": a, "c": c, "H": H}, b,
+                              material_name=material_name, E=E, nu=nu, yield_strength=yield_strength,
+                              modulus=modulus, model=model, kt_model=kt_model, safety_factor=safety_factor,
+                              allowable_stress=allowable_stress, moment=moment, angle=angle, progress=clock)
     if json_output:
         print_json(result.to_dict())
     else:

@@ -27,6 +27,7 @@ from ..outputs import check_target, read_text
 from ..units import to_si
 from ._common import console, load_mechanism, print_json, set_option
 from .analyze import check_hinge_model
+from .report import stage_clock
 
 __all__ = ["parse_excitation", "read_signal", "register", "simulate"]
 
@@ -123,19 +124,25 @@ def simulate(
     check_hinge_model(hinge_model)
     check_samples(samples, _FLAGS)
     check_target(out, "--out")  # before the work, not after
-    mech = load_mechanism(file, hinge_model=hinge_model, overrides=set_)
-    chosen = hinge_model if hinge_model is not None else mech.hinge_model
-    if chosen in FE_MODELS and mech.lumped is None:
-        from ..compare import with_fe_hinges  # the FE: only for an FE hinge model
+    with stage_clock(json_output) as clock:
+        clock(f"load {file}")
+        mech = load_mechanism(file, hinge_model=hinge_model, overrides=set_)
+        chosen = hinge_model if hinge_model is not None else mech.hinge_model
+        if chosen in FE_MODELS and mech.lumped is None:
+            from ..compare import with_fe_hinges  # the FE: only for an FE hinge model
 
-        mech = with_fe_hinges(mech, chosen)
-    model = prb.build(mech, hinge_model=hinge_model)
-    excitations = [parse_excitation(s, model.port_units) for s in excite]
-    result = simulate_ports(model, excitations, _duration(duration), samples, nonlinear=nonlinear,
-                            hinge_model=hinge_model, names=_FLAGS, labels=[f"--excite {s!r}" for s in excite])
-    data = result.to_dict()
-    if out is not None:
-        data["files"] = [str(Path(out) / f) for f in _write_files(result, out)]
+            clock(f"FE hinge models of {file} ({chosen})")
+            mech = with_fe_hinges(mech, chosen)
+        clock("PRB model")
+        model = prb.build(mech, hinge_model=hinge_model)
+        excitations = [parse_excitation(s, model.port_units) for s in excite]
+        result = simulate_ports(model, excitations, _duration(duration), samples, nonlinear=nonlinear,
+                                hinge_model=hinge_model, names=_FLAGS, labels=[f"--excite {s!r}" for s in excite],
+                                progress=clock)
+        data = result.to_dict()
+        if out is not None:
+            clock("files (CSV, figures)")
+            data["files"] = [str(Path(out) / f) for f in _write_files(result, out)]
     if json_output:
         print_json(data)
         return

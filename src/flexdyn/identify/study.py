@@ -12,7 +12,7 @@ its interval meaningless): they are refused.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -124,7 +124,7 @@ class DampingStudy:
             return self.comparison.plot(quantity=quantity)
         return self.before[0].plot("fit")
 
-    def write_figures(self, folder) -> list[Path]:
+    def write_figures(self, folder, progress: Callable[[str], None] | None = None) -> list[Path]:
         """Write each record's fit, envelope and spectrum figures, for ``nls`` and ``pencil`` its stabilisation
         diagram (PNG, SVG, and its poles as CSV), and the before/after figure, into ``folder``.
 
@@ -135,6 +135,8 @@ class DampingStudy:
         folder : path
             An existing folder. Files are named after each record's source file (``impact_1_fit.png``, a ``_``
             appended when two records share a name) and ``before_after.png``.
+        progress : callable, optional
+            Called with the name of each stage as it begins (``"figures of impact_1"``), for a command to show.
 
         Returns
         -------
@@ -144,6 +146,7 @@ class DampingStudy:
         import matplotlib.pyplot as plt
 
         folder, written, used = Path(folder), [], set()
+        progress = progress or (lambda stage: None)
 
         def save(fig, stem):
             for suffix in ("png", "svg"):
@@ -156,6 +159,7 @@ class DampingStudy:
             while stem in used:
                 stem += "_"
             used.add(stem)
+            progress(f"figures of {stem}")
             for kind in ("fit", "envelope", "spectrum"):
                 save(result.plot(kind), f"{stem}_{kind}")
             if result.method in ("nls", "pencil"):
@@ -163,6 +167,7 @@ class DampingStudy:
                 written.append(diagram.to_csv(folder / f"{stem}_stabilisation.csv"))
                 save(diagram.plot(modes=result.modes), f"{stem}_stabilisation")
         if self.comparison is not None:
+            progress("before/after figure")
             save(self.comparison.plot(), "before_after")
         return written
 
@@ -175,6 +180,7 @@ def damping_study(
     band: tuple[float, float] | None = None,
     modes: int | None = None,
     interval: str = "welch",
+    progress: Callable[[str], None] | None = None,
 ) -> DampingStudy:
     """Identify repeated records of one state, summarize their modes and compare a treatment (see the module text).
 
@@ -194,6 +200,9 @@ def damping_study(
     interval : str
         Interval of the before/after damping ratio ratio: ``welch`` (delta method, Welch-Satterthwaite) or
         ``bootstrap`` (records resampled).
+    progress : callable, optional
+        Called with the name of each stage as it begins (``"identify impact_1.csv"`` for each record, then
+        ``"summary and comparison"``), for a command to show; nothing is printed here.
 
     Returns
     -------
@@ -222,8 +231,17 @@ def damping_study(
     _refuse_duplicates(before, "")
     _refuse_duplicates(after, " (after)")
     options = {"method": method, "band": band, "modes": modes}
-    results_before = tuple(identify(r, **options) for r in before)
-    results_after = tuple(identify(r, **options) for r in after)
+    say = progress or (lambda stage: None)
+
+    def identified(records, side):
+        results = []
+        for record in records:
+            say(f"identify {side}{record.name}")
+            results.append(identify(record, **options))
+        return tuple(results)
+
+    results_before, results_after = identified(before, ""), identified(after, "after: ")
+    say("summary and comparison" if after else "summary")
     return DampingStudy(
         before=results_before,
         after=results_after,

@@ -13,6 +13,7 @@ Messages name the Python parameters (``duration``, ``samples``, ``excitations[0]
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -232,7 +233,8 @@ def _check(model, excitations, duration, samples: int, names: dict, labels) -> f
 
 def simulate_ports(model, excitations, duration: float | None = None, samples: int = 4001, *,
                    nonlinear: bool = False, hinge_model: str | None = None,
-                   names: dict[str, str] | None = None, labels=None) -> PortSimulation:
+                   names: dict[str, str] | None = None, labels=None,
+                   progress: Callable[[str], None] | None = None) -> PortSimulation:
     """The time response of ``model`` at its ports: exact for the linear model, optionally with large rotations.
 
     Parameters
@@ -255,6 +257,9 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
         How the caller calls ``duration``, ``samples`` and ``hinge_model`` in messages (default: those names).
     labels : sequence of str, optional
         How the caller calls each excitation in messages (default ``excitations[i]``).
+    progress : callable, optional
+        Called with the name of each stage as it begins (``"linear response"``, ``"large-rotation response"``),
+        for a command to show; nothing is printed here.
 
     Returns
     -------
@@ -287,11 +292,14 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     if hinge_model is not None and model.hinge_model == "lumped":
         warnings.append(f"{_named(names['hinge_model'], hinge_model)} does not apply: a [lumped] description has "
                         "no drawn hinges, so its lumped model was used")
+    progress = progress or (lambda stage: None)
+    progress(f"linear response ({samples} samples)")
     try:
         results = {"linear": response(model, list(excitations), t)}
     except MemoryError:
         raise InputError(f"{_named(names['samples'], samples)}: not enough memory for {samples} output times of a "
                          f"{model.dof}-DOF model; use fewer samples", parameter="samples") from None
     if nonlinear:
+        progress("large-rotation response")
         results["nonlinear"] = simulate_nonlinear(model, list(excitations), t)
     return PortSimulation(model, excitations, total, samples, results, tuple(warnings))
