@@ -254,3 +254,25 @@ def test_a_duplicated_body_name_is_reported_not_a_traceback(tmp_path, capsys):
     lumped = '[[body]]\nname = "lever"\nmass = "10 g"\ninertia = "1e-6 kg m^2"\ncentroid = [30, 0]\n\n[[hinge]]'
     path = write(tmp_path, BASE.replace("[[hinge]]", lumped, 1))
     refused(capsys, ["check", str(path)], "the name 'lever' is used by 2 body entries")
+
+
+# TOML integers are exact: 401 digits parse, and float() of them raised OverflowError (an "internal error")
+HUGE = "1" + "0" * 400
+
+
+@pytest.mark.parametrize("old, new, entry", [
+    ('thickness = "10 mm"', f"thickness = {HUGE}", "plate.thickness"),
+    ('material = "AISI 1045"', f"[material]\nE = {HUGE}\nnu = 0.29\ndensity = \"7850 kg/m^3\"", "material.E"),
+    ("[plate]", f"[parameters]\nk = {HUGE}\n\n[plate]", "parameters.k"),
+])
+def test_an_integer_beyond_the_float_range_is_refused_by_its_entry(tmp_path, capsys, old, new, entry):
+    assert old in BASE
+    path = write(tmp_path, BASE.replace(old, new, 1))
+    refused(capsys, ["check", str(path)], str(path), entry, "401 digits", "too large")
+
+
+@pytest.mark.parametrize("value", [f"{HUGE} mm", HUGE, "1e400 mm", "1e308 km"])
+def test_a_quantity_beyond_the_float_range_on_the_command_line_is_refused(capsys, value):
+    err = refused(capsys, ["hinge", "circular", "--R", value, "--t", "0.6 mm", "--b", "10 mm", "--E", "205 GPa"],
+                  "--R", "too large a number")
+    assert len(err) < 200  # the 401 digits are not echoed

@@ -119,7 +119,7 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
     if isinstance(value, bool):  # as TOML and JSON write it
         raise InputError(f"{name} = {str(value).lower()} is not a number")
     if isinstance(value, int | float | np.floating | np.integer):
-        magnitude = float(value)
+        magnitude = _float(value, value, name)
     else:
         if isinstance(value, pint.Quantity):
             quantity = value
@@ -146,20 +146,41 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
         else:
             raise InputError(f"{name} = {value!r} is not a number or a quantity string")
         if not isinstance(quantity, pint.Quantity):
-            quantity = ureg.Quantity(float(quantity), "")
+            quantity = ureg.Quantity(_float(quantity, value, name), "")
         if quantity.dimensionality != unit.dimensionality:
             example = f"unit like {shown}" if shown else "no unit"
             raise InputError(
                 f"{name} = {value!r} is {_describe(quantity.dimensionality)}, "
                 f"expected {_describe(unit.dimensionality)} ({example})"
             )
-        magnitude = float(quantity.to(unit).magnitude)
+        try:
+            converted = quantity.to(unit).magnitude
+        except OverflowError:  # an exact integer times the unit's factor
+            converted = math.inf
+        magnitude = _float(converted, value, name)
     return _finite(magnitude, value, name)
 
 
+def _float(number: Any, value: Any, name: str) -> float:
+    """``float(number)``; an integer beyond the largest float (1.8e308: pint and TOML keep integers exact) is an
+    input error, not an OverflowError."""
+    try:
+        return float(number)
+    except OverflowError:
+        raise InputError(f"{name} = {_shown(value)} is too large a number (beyond 1.8e308)") from None
+
+
+def _shown(value: Any) -> str:
+    """A value for a message; an integer of hundreds of digits by its digit count."""
+    text = str(value)
+    return f"{text[:12]}... ({len(text)} characters)" if len(text) > 40 else repr(value)
+
+
 def _finite(magnitude: float, value: Any, name: str) -> float:
+    if math.isinf(magnitude) and not re.search(r"inf", str(value), re.IGNORECASE):
+        raise InputError(f"{name} = {_shown(value)} is too large a number (beyond 1.8e308)")
     if not math.isfinite(magnitude):
-        raise InputError(f"{name} = {value!r} is not finite")
+        raise InputError(f"{name} = {_shown(value)} is not finite")
     return magnitude
 
 

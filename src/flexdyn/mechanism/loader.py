@@ -333,7 +333,22 @@ def parse_toml(text: str, where: str) -> dict[str, Any]:
             raise MechanismError([f"{where}:{found.group(1)}:{found.group(2)}: TOML syntax error: {detail} "
                                   f"(line {found.group(1)}, column {found.group(2)})"]) from None
         raise MechanismError([f"{where}: TOML syntax error: {message}"]) from None
+    huge = _huge_integers(data)
+    if huge:
+        raise MechanismError([f"{where}: {path} = an integer of {digits} digits, too large a number (beyond "
+                              "1.8e308, the largest flexdyn computes with)" for path, digits in huge])
     return data
+
+
+def _huge_integers(data: Any, path: str = "") -> list[tuple[str, int]]:
+    """(entry, digit count) of every integer of ``data`` beyond the float range (TOML integers are exact)."""
+    if isinstance(data, dict):
+        return [h for key, value in data.items() for h in _huge_integers(value, f"{path}.{key}" if path else key)]
+    if isinstance(data, list):
+        return [h for i, value in enumerate(data) for h in _huge_integers(value, f"{path}[{i}]")]
+    if isinstance(data, int) and not isinstance(data, bool) and abs(data) > 1.7976931348623157e308:
+        return [(path, len(str(abs(data))))]
+    return []
 
 
 def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: str | None = None,
