@@ -16,7 +16,7 @@ from ..errors import InputError
 from ..outputs import check_target
 from ..units import format_number, format_share
 from ._common import console, load_mechanism, print_json, set_option
-from .report import stage_clock
+from ._stages import stage_clock
 
 __all__ = ["HINGE_MODEL_CHOICES", "analysis", "analyze", "check_hinge_model", "register"]
 

@@ -13,7 +13,7 @@ from rich.text import Text
 from ..errors import InputError
 from ..outputs import check_target, write_json
 from ._common import console, print_json
-from .report import stage_clock
+from ._stages import stage_clock
 
 __all__ = ["damping", "p_text", "register"]
 

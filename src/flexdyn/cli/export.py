@@ -17,6 +17,7 @@ import typer
 from ..errors import InputError
 from ..outputs import check_file, output_file
 from ._common import console, load_mechanism, print_json, set_option
+from ._stages import stage_clock
 
 __all__ = ["export", "register"]
 
@@ -34,6 +35,11 @@ class Units(StrEnum):
     inch = "in"
     um = "um"
     cm = "cm"
+
+
+#: What each format's stage computes, as the progress names it.
+_WHAT = {Format.dxf: "DXF outline (ezdxf)", Format.svg: "SVG outline", Format.step: "STEP plate (gmsh/OpenCASCADE)",
+         Format.inp: "CalculiX deck (mesh)"}
 
 
 def export(
@@ -55,14 +61,17 @@ def export(
         raise InputError(f"--idealization {idealization}: must be plane-stress, plane-strain or 3d",
                          parameter="idealization")
     check_file(out, "--out")  # before the work: a file flexdyn did not write is never replaced
-    mech = load_mechanism(file, overrides=set_)
     from ..cad.export import FORMATS
     from ..cad.export import export as write
 
     options = {"idealization": idealization, "n_modes": modes, "elements_across_neck": elements_across_neck} \
         if format is Format.inp else {}
-    with output_file(out, format.value, "--out") as part:  # all or nothing, also when killed
-        write(mech, format.value, part, units=units.value, **options)
+    with stage_clock(json_output) as clock:
+        clock(f"load {file}")
+        mech = load_mechanism(file, overrides=set_)
+        clock(f"{_WHAT[format]} of {file}")
+        with output_file(out, format.value, "--out") as part:  # all or nothing, also when killed
+            write(mech, format.value, part, units=units.value, **options)
     path = out
     if json_output:
         print_json({"file": str(path), "format": format.value, "what": FORMATS[format.value]})

@@ -30,7 +30,7 @@ from ..hinges import PROFILE_TYPES, HingeEvaluation, evaluate, make_profile
 from ..materials import Material, material
 from ..units import to_si
 from ._common import console, print_json
-from .report import stage_clock
+from ._stages import stage_clock
 
 __all__ = ["hinge", "hinge_report", "register"]
 

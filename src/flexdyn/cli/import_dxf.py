@@ -20,6 +20,7 @@ from ..errors import InputError
 from ..outputs import check_file, output_file
 from ..units import to_si
 from ._common import console, print_json
+from ._stages import stage_clock
 
 __all__ = ["import_drawing", "register"]
 
@@ -121,10 +122,13 @@ def import_drawing(
     if tolerance is not None and not (math.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"--tolerance {tolerance:g}: must be a positive length in the drawing's unit",
                          parameter="tolerance")
-    result = import_dxf(drawing, thickness=_thickness(thickness), material=material,
-                        ground=[_point(g) for g in ground or []], layer=layer, units=units, tolerance=tolerance,
-                        name=name, options=_OPTIONS)
-    _write(written, result.text, result.plot() if figure else None)
+    with stage_clock(json_output) as clock:
+        clock(f"read {drawing.name}, recognise its hinges and bodies")
+        result = import_dxf(drawing, thickness=_thickness(thickness), material=material,
+                            ground=[_point(g) for g in ground or []], layer=layer, units=units,
+                            tolerance=tolerance, name=name, options=_OPTIONS)
+        clock("description and figure files" if figure else "description file")
+        _write(written, result.text, result.plot() if figure else None)
     if json_output:
         print_json({**result.to_dict(), "written": [str(p) for p in written]})
         return

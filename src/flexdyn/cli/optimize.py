@@ -13,6 +13,7 @@ import typer
 from ..outputs import check_target
 from ._common import console, loaded, parse_set, print_json, set_option
 from ._design import force_option, hinge_model_option, safety_factor_option
+from ._stages import stage_clock
 
 __all__ = ["optimize", "register"]
 
@@ -59,13 +60,16 @@ def optimize(
 
     check_target(out, "--out")
     loaded.append(str(resolve(file)))
-    tpl = template_of(file, hinge_model)
     fem = False if no_fem else {"elements_across_neck": elements_across_neck}
-    result = run(tpl, vary, objective, constraint or [], hinge_model=hinge_model, fixed=parse_set(sets), fem=fem,
-                 safety_factor=safety_factor, force=force)
-    data = result.to_dict()
-    if out is not None:
-        data["files"] = _write(out, result, data)
+    with stage_clock(json_output) as clock:
+        clock(f"load {file}")
+        tpl = template_of(file, hinge_model)
+        result = run(tpl, vary, objective, constraint or [], hinge_model=hinge_model, fixed=parse_set(sets),
+                     fem=fem, safety_factor=safety_factor, force=force, progress=clock)
+        data = result.to_dict()
+        if out is not None:
+            clock("report, figure and files")
+            data["files"] = _write(out, result, data)
     if json_output:
         print_json(data)
         return

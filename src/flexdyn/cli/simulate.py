@@ -26,8 +26,8 @@ from ..hinges.evaluation import FE_MODELS
 from ..outputs import check_target, read_text
 from ..units import to_si
 from ._common import console, load_mechanism, print_json, set_option
+from ._stages import stage_clock
 from .analyze import check_hinge_model
-from .report import stage_clock
 
 __all__ = ["parse_excitation", "read_signal", "register", "simulate"]
 

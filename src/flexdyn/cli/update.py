@@ -10,6 +10,7 @@ import typer
 from ..errors import InputError
 from ._common import console, loaded, parse_set, print_json, set_option
 from ._design import hinge_model_option
+from ._stages import stage_clock
 
 __all__ = ["register", "update"]
 
@@ -54,8 +55,10 @@ def update(
     from ..mechanism import resolve
 
     loaded.append(str(resolve(file)))
-    tpl = template_of(file, hinge_model)
-    result = run(tpl, _measured(measured), vary, analysis=analysis, fixed=parse_set(sets))
+    with stage_clock(json_output) as clock:
+        clock(f"load {file}")
+        tpl = template_of(file, hinge_model)
+        result = run(tpl, _measured(measured), vary, analysis=analysis, fixed=parse_set(sets), progress=clock)
     if json_output:
         print_json(result.to_dict())
         return

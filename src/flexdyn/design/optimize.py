@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -393,10 +393,19 @@ class _Designs:
         return out
 
 
-def _step(path: list[np.ndarray], u: np.ndarray) -> None:
-    """Append the iterate ``u`` to ``path`` unless it repeats the last one (SLSQP's final callback)."""
+def _step(path: list[np.ndarray], u: np.ndarray, say: Callable[[str], None] | None = None, designs=None,
+          output: str = "") -> None:
+    """Append the iterate ``u`` to ``path`` unless it repeats the last one (SLSQP's final callback); then name the
+    next iteration with the objective reached (``say``, the progress; the design is cached, no new evaluation)."""
     if not np.array_equal(path[-1], u):
         path.append(np.array(u))
+        if say is not None:
+            say(f"SLSQP iteration {len(path)} (after {len(path) - 1}: {_value(output, designs(u))})")
+
+
+def _value(output: str, outputs: Mapping[str, float]) -> str:
+    """``f1 = 62.3`` (SI), how the progress shows an objective."""
+    return f"{output} = {outputs[output]:.6g}"
 
 
 def _fe_check(mech, result_names: tuple[str, ...], prb_outputs: Mapping[str, float], checks, options: Mapping,
@@ -434,7 +443,7 @@ def _assumptions(options: Mapping, fem: bool) -> tuple[str, ...]:
 def optimize(source: Any, vary: Sequence[str | Variable] | str, objective_: str | Objective,
              constraints: Sequence[str | Constraint] | str = (), *, hinge_model: str | None = None,
              fixed: Mapping[str, Any] | None = None, fem: bool | Mapping[str, Any] = True, maxiter: int = 100,
-             **options) -> OptimizeResult:
+             progress: Callable[[str], None] | None = None, **options) -> OptimizeResult:
     """The bounded design that maximises or minimises one output subject to constraints (PRB), verified by FE.
 
     Parameters
@@ -456,6 +465,9 @@ def optimize(source: Any, vary: Sequence[str | Variable] | str, objective_: str 
         :func:`flexdyn.design.outputs.evaluate` (``elements_across_neck``, ``idealization``, ...). False: no FE.
     maxiter : int
         SLSQP's iteration limit.
+    progress : callable, optional
+        Called with the name of each stage as it begins (the start design, each SLSQP iteration with the
+        objective reached so far, the FE verification), for a command to show; nothing is printed here.
     **options
         PRB options of :func:`flexdyn.design.outputs.evaluate` shared with the FE: ``safety_factor``,
         ``force`` (N), ``input_port``, ``output_port``.
@@ -470,6 +482,8 @@ def optimize(source: Any, vary: Sequence[str | Variable] | str, objective_: str 
         Malformed objective, constraints or variables, an unknown output, a design in the bounds that is not
         valid, an output the model does not define.
     """
+    say = progress or (lambda stage: None)
+    say("PRB model of the start design")
     tpl = template_of(source, hinge_model)
     vs = variables(tpl, vary, bounded=True)
     goal = objective(objective_)
@@ -485,8 +499,9 @@ def optimize(source: Any, vary: Sequence[str | Variable] | str, objective_: str 
     goal_of = lambda out: sign * out[goal.output] / scale  # noqa: E731
     margins = [lambda out, c=c: c.margin(out[c.output]) for c in cons]
     path = [start]
+    say(f"SLSQP iteration 1 (start: {_value(goal.output, designs(start))})")
     fit = minimize(lambda u: goal_of(designs(u)), start, jac=lambda u: designs.gradient(u, goal_of), method="SLSQP",
-                   bounds=[(0.0, 1.0)] * len(vs), callback=lambda u: _step(path, u),
+                   bounds=[(0.0, 1.0)] * len(vs), callback=lambda u: _step(path, u, say, designs, goal.output),
                    constraints=[{"type": "ineq", "fun": lambda u, m=m: m(designs(u)),
                                  "jac": lambda u, m=m: designs.gradient(u, m)} for m in margins],
                    options={"maxiter": maxiter, "ftol": 1e-10})
@@ -499,6 +514,7 @@ def optimize(source: Any, vary: Sequence[str | Variable] | str, objective_: str 
                             str(fit.message), designs.evaluations, (), _assumptions(options, bool(fem)))
     fe = None
     if fem is not False:
+        say("FE verification of the optimum")
         fe = _fe_check(designs.mechanism(u), names, outputs, result.checks, options,
                        fem if isinstance(fem, Mapping) else {})
     return OptimizeResult(vs, result.values, goal, cons, outputs, fe, history, result.success, result.message,

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -424,7 +424,7 @@ def _covariance(jw: np.ndarray, chi2: float, weighted: bool) -> tuple[np.ndarray
 
 def update(source: Any, measured: Sequence[str | Measurement] | str, vary: Sequence[str | Variable] | str, *,
            analysis: str = "prb", hinge_model: str | None = None, fixed: Mapping[str, Any] | None = None,
-           step: float = STEP, **options) -> UpdateResult:
+           step: float = STEP, progress: Callable[[str], None] | None = None, **options) -> UpdateResult:
     """The values of ``vary`` that reproduce the ``measured`` natural frequencies (weighted least squares).
 
     Parameters
@@ -444,6 +444,10 @@ def update(source: Any, measured: Sequence[str | Measurement] | str, vary: Seque
         Parameters or dotted entries held at a value (``{"plate.thickness": "8 mm"}``), as ``--set`` gives them.
     step : float
         Relative step of the central-difference Jacobian, in the scaled variables.
+    progress : callable, optional
+        Called with the name of each stage as it begins (each evaluation of the least squares with the smallest
+        sum of squared residuals so far, each Jacobian, the covariance), for a command to show; nothing is
+        printed here.
     **options
         Passed to :func:`flexdyn.fem.analyze` with ``analysis="fem"`` (``elements_across_neck``, ...).
 
@@ -464,9 +468,11 @@ def update(source: Any, measured: Sequence[str | Measurement] | str, vary: Seque
     sigma = np.array([m.std for m in meas]) if weighted else target  # without a std: relative residuals
     lower, upper = _bounds(vs, model.scale)
     x0 = np.clip(np.array([v.start for v in vs]) / model.scale, lower, upper)
-    fit = least_squares(lambda x: (model(x) - target) / sigma, x0,
-                        jac=lambda x: model.jacobian(x, lower, upper, step) / sigma[:, None],
-                        bounds=(lower, upper), method="trf", xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
+    say = progress or (lambda stage: None)
+    residuals, jacobian = _announced(model, target, sigma, say, lower, upper, step)
+    fit = least_squares(residuals, x0, jac=jacobian, bounds=(lower, upper), method="trf", xtol=1e-12, ftol=1e-12,
+                        gtol=1e-12, max_nfev=200)
+    say("Jacobian and covariance at the solution")
     jac = model.jacobian(fit.x, lower, upper, step) / model.scale[None, :]   # Hz per SI unit
     residual = (model(fit.x) - target) / sigma
     covariance, notes = _covariance(jac / sigma[:, None], float(residual @ residual), weighted)
@@ -480,6 +486,26 @@ def update(source: Any, measured: Sequence[str | Measurement] | str, vary: Seque
                         model.evaluations, bool(fit.success), tuple(notes),
                         _assumptions(weighted, len(meas), len(vs), step), reproduces,
                         float(residual @ residual), p_value)
+
+
+def _announced(model, target: np.ndarray, sigma: np.ndarray, say: Callable[[str], None], lower, upper,
+               step: float) -> tuple[Callable, Callable]:
+    """The weighted residuals and their Jacobian for ``least_squares``, each call named by ``say`` first (the
+    evaluation's number and the smallest sum of squared residuals so far): the same values as without it."""
+    costs: list[float] = []
+
+    def residuals(x):
+        say(f"least squares, evaluation {len(costs) + 1}" + (f" (best sum of squares {min(costs):.4g})"
+                                                              if costs else ""))
+        r = (model(x) - target) / sigma
+        costs.append(float(r @ r))
+        return r
+
+    def jacobian(x):
+        say(f"least squares, Jacobian after evaluation {len(costs)} (central differences)")
+        return model.jacobian(x, lower, upper, step) / sigma[:, None]
+
+    return residuals, jacobian
 
 
 def _shown(value: float, unit: str) -> str:
