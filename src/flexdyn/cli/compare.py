@@ -211,12 +211,19 @@ def print_statics(result) -> None:
         for h, fe in neck.items():
             prb = [study["sources"][n]["hinge_stresses"].get(h, math.nan) / 1e3 for n in names if n != "fem"]
             prb = [0.0 if abs(v) < 1e-9 * largest / 1e3 else v for v in prb]  # round-off of a zero moment
-            stresses.add_row(h, *[f"{v:.4g}" for v in prb], f"{fe['von_mises'] / 1e3:.4g}",
-                             f"{fe['principal'] / 1e3:.4g}", f"{fe['closed_form'] / 1e3:.4g}", f"{fe['kt']:.4g}")
+            mark = " *" if fe.get("singular") else ""
+            stresses.add_row(h, *[f"{v:.4g}" for v in prb], f"{fe['von_mises'] / 1e3:.4g}{mark}",
+                             f"{fe['principal'] / 1e3:.4g}{mark}", f"{fe['closed_form'] / 1e3:.4g}",
+                             f"{fe['kt']:.4g}")
         console.print(stresses)
         console.print(Text("  FE: largest stress over the notch at the elements' nodes; closed form: the largest "
                            "|N| / (b h) + 6 |M + V x| / (b h^2) along the neck (K_t on the bending at the thinnest "
                            "section) from the FE section forces N, V, M at its centre", style="dim"))
+        if any(fe.get("singular") for fe in neck.values()):
+            console.print(Text("  * at a sharp corner where a leaf meets a body: the elastic stress there is "
+                               "singular, so this FE peak grows with every mesh refinement; the FE stroke uses the "
+                               "closed form (a fillet's K_t raises it: model the corner with a corner-filleted "
+                               "profile)", style="dim"))
 
 
 def _write(result, folder: Path) -> list[str]:

@@ -119,8 +119,12 @@ def static(model: FEModel, input_port: str | None = None, force: float = 1.0, sa
     StaticResult
         ``port_stiffness`` (N/m); ``amplification``; ``hinge_rotations`` (rad: the relative best-fit rotation
         of the two end cuts of each hinge zone); ``hinge_stresses`` (Pa: the largest von Mises stress in each
-        hinge zone, :func:`neck_stresses`); ``stroke[p]`` (m: the displacement at p when the most loaded hinge
-        reaches the allowable stress under a force at p). ``details["neck"]`` holds, per hinge, the FE section
+        hinge zone, :func:`neck_stresses`, except at a leaf's sharp corners, see below); ``stroke[p]`` (m: the
+        displacement at p when the most loaded hinge reaches the allowable stress under a force at p). A leaf
+        meets the bodies it joins at sharp re-entrant corners, where the elastic stress is singular: the FE peak
+        there grows with every refinement of the mesh (it is kept in ``details["neck"]``, flagged
+        ``singular``), so such a hinge's stress, and the stroke, is the closed form from its FE section
+        forces, the nominal stress at the root, which converges. ``details["neck"]`` holds, per hinge, the FE section
         forces at the thinnest section (``moment`` N m, ``axial`` and ``shear`` N), the closed-form peak stress
         from them (``closed_form``, Pa: the largest |N| / (b h) + 6 |M_c + V x| / (b h^2) along the neck, K_t on
         the bending at the thinnest section, :func:`flexdyn.hinges.strength.peak_stress`),
@@ -163,10 +167,10 @@ def static(model: FEModel, input_port: str | None = None, force: float = 1.0, sa
     stroke = _stroke(model, cases, allowable) if allowable and neck else {}
     return StaticResult(port_stiffness=cases.stiffness(), amplification=cases.amplification(),
                         hinge_rotations=_hinge_rotations(model, u0),
-                        hinge_stresses={h: v["von_mises"] for h, v in neck.items()}, stroke=stroke,
+                        hinge_stresses={h: v["stress"] for h, v in neck.items()}, stroke=stroke,
                         load={"port": input_port, "force": force, "safety_factor": float(safety_factor),
                               "allowable_stress": allowable}, model="fem",
-                        assumptions=_assumptions(model, input_port, force, safety_factor, allowable),
+                        assumptions=_assumptions(model, input_port, force, safety_factor, allowable, neck),
                         details={"ndof": model.ndof, "idealization": model.idealization, "neck": neck,
                                  "displacements": cases.displacements(input_port)},
                         deflection=cases.column(input_port), source_model=model)
@@ -221,15 +225,22 @@ def _hinge_rotations(model: FEModel, u_nodal: np.ndarray) -> dict[str, float]:
 
 
 def _assumptions(model: FEModel, input_port: str, force: float, safety_factor: float,
-                 allowable: float | None) -> tuple[str, ...]:
+                 allowable: float | None, neck: dict) -> tuple[str, ...]:
     assumptions = (*model.assumptions, "linear static, small displacements",
                    "hinge rotation: relative best-fit rotation of the cuts at the ends of the hinge zone (neck plus "
                    "end strips)",
                    f"hinge stress: the largest von Mises stress in the hinge zone under {force:g} N at "
                    f"{input_port}, at the elements' nodes (no smoothing); closed form beside it from the FE "
                    "section forces at the thinnest section")
+    singular = [f"'{h}'" for h, v in neck.items() if v["singular"]]
+    if singular:
+        assumptions += (f"hinge{'s' if len(singular) > 1 else ''} {', '.join(singular)}: a leaf meets its bodies "
+                        "at sharp re-entrant corners, where the elastic stress is singular (the FE peak there, "
+                        "details['neck'][...]['von_mises'], grows without bound as the mesh is refined); its stress "
+                        "and the stroke are the closed form from the FE section forces, the nominal stress at the "
+                        "root: a real corner's radius raises it by its K_t (a corner-filleted profile models it)",)
     if allowable:
-        assumptions += (f"stroke: a force at the port until the largest hinge von Mises stress reaches "
+        assumptions += (f"stroke: a force at the port until the largest hinge stress reaches "
                         f"yield / {safety_factor:g} = {allowable / 1e6:.4g} MPa",)
     return assumptions
 
@@ -239,7 +250,7 @@ def _stroke(model: FEModel, cases: _PortCases, allowable: float) -> dict[str, fl
     stroke = {}
     for p, g in cases.gs.items():
         u = cases.column(p)
-        worst = max((v["von_mises"] for v in neck_stresses(model, model.expand(u)).values()), default=0.0)
+        worst = max((v["stress"] for v in neck_stresses(model, model.expand(u)).values()), default=0.0)
         if worst > 0:
             stroke[p] = float(g @ u * allowable / worst)
     return stroke
@@ -269,16 +280,20 @@ def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, An
     """Largest von Mises stress in every hinge zone, and the closed form from the FE section forces at its neck.
 
     Returns ``{hinge: {"von_mises": Pa, "principal": Pa, "at": (x, y) m, "moment": N m, "axial": N, "shear": N,
-    "kt": K_t, "closed_form": Pa}}``: the largest von Mises stress and the largest in-plane principal stress (in
-    absolute value; the quantity the closed form estimates, equal to von Mises on a free surface in plane stress,
-    about 1.13 times it in plane strain) over the notch, |x| <= l/2, farther than the neck thickness from a held
-    node (the end strips, and the notch ends next to a clamped body, meet held nodes along a straight cut, where
-    the FE field has corner peaks that belong to the clamp model, not to the hinge; a leaf's root corners next to
-    the ground are left out for the same reason). They are evaluated at the nodes of every element (the peak of a
-    notch is on its
-    surface, which quadrature points do not reach); the section forces are the averages over a
-    slice one neck thickness long centred on the thinnest section (N and V are constant along an unloaded
-    neck and M linear, so the average is the value at the centre).
+    "kt": K_t, "closed_form": Pa, "singular": bool, "stress": Pa}}``: the largest von Mises stress and the
+    largest in-plane principal stress (in absolute value; the quantity the closed form estimates, equal to von
+    Mises on a free surface in plane stress, about 1.13 times it in plane strain) over the notch, |x| <= l/2,
+    farther than the neck thickness from a held node (the end strips, and the notch ends next to a clamped body,
+    meet held nodes along a straight cut, where the FE field has corner peaks that belong to the clamp model, not
+    to the hinge; a leaf's root corners next to the ground are left out for the same reason). They are evaluated
+    at the nodes of every element (the peak of a notch is on its surface, which quadrature points do not reach);
+    the section forces are the averages over a slice one neck thickness long centred on the thinnest section (N
+    and V are constant along an unloaded neck and M linear, so the average is the value at the centre).
+    ``singular``: the peak is at a sharp re-entrant corner, where a leaf meets a body taller than it is thick;
+    the elastic stress there is singular and the FE peak grows without bound as the mesh is refined (a leaf
+    parallelogram, l 4 mm, t 0.5 mm: 48, 60, 81, 102 MPa at 2, 4, 8, 16 elements across the neck, while the
+    closed form stays at 38-39 MPa). ``stress`` is the hinge's stress for the stroke: ``closed_form`` where
+    ``singular``, else ``von_mises``.
 
     Parameters
     ----------
@@ -306,9 +321,32 @@ def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, An
         kt = float(stress_concentration(hinge.profile).kt)
         # M(x) = M_c + (dM/dx) x along the neck, dM/dx = -shear here (M = -int sigma_xx y, V = int tau_xy)
         closed = float(peak_stress(hinge.profile, model.thickness, moment, shear=-shear, axial=axial))
+        singular = _at_a_sharp_corner(mech, hinge, zone, where)
         out[hinge.name] = {"von_mises": peak, "principal": normal, "at": [float(c) for c in where],
-                           "moment": moment, "axial": axial, "shear": shear, "kt": kt, "closed_form": closed}
+                           "moment": moment, "axial": axial, "shear": shear, "kt": kt, "closed_form": closed,
+                           "singular": singular, "stress": closed if singular else peak}
     return out
+
+
+def _at_a_sharp_corner(mech, hinge, zone, where) -> bool:
+    """Whether the FE peak ``where`` (m) is at a sharp re-entrant corner of a leaf: within half its thickness of
+    an end-face corner beyond which the body it joins is taller than the leaf (the other contours run into the
+    bodies' faces at convex corners, and a corner next to a clamp is left out of the peak already)."""
+    if hinge.profile is None or hinge.profile.type != "leaf":
+        return False
+    import shapely  # loaded with every description (flexdyn.mechanism.geometry)
+
+    t, half = zone.t_min, zone.length / 2
+    for end, name in zip((-1.0, 1.0), hinge.between, strict=True):
+        outline = mech.body(name).outline
+        if outline is None:
+            continue
+        body = shapely.Polygon(outline)
+        for side in (-1.0, 1.0):
+            corner, beyond = zone.to_global([[end * half, side * t / 2], [end * (half + t / 4), side * 0.75 * t]])
+            if body.contains(shapely.Point(beyond)) and np.linalg.norm(np.asarray(where)[:2] - corner) < t / 2:
+                return True
+    return False
 
 
 def _peak_stresses(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, zone, held):

@@ -446,8 +446,11 @@ def statics_section(doc: HtmlDocument, comparison) -> dict:
         for h in hinges:
             fe = neck.get(h, {})
             prb = [study["sources"][n]["hinge_stresses"].get(h, np.nan) for n in names if n != "fem"]
+            peaks = [fe.get("von_mises", np.nan) / 1e6, fe.get("principal", np.nan) / 1e6]
+            if fe.get("singular"):  # a number that grows with the mesh is not shown as a plain number
+                peaks = [f"{v:.4g} (sharp corner: singular)" for v in peaks]
             rows.append([h, *[0.0 if abs(v) < 1e-9 * largest else v / 1e6 for v in prb],  # round-off shown as 0
-                         fe.get("von_mises", np.nan) / 1e6, fe.get("principal", np.nan) / 1e6,
+                         *peaks,
                          fe.get("closed_form", np.nan) / 1e6, fe.get("kt"), fe.get("moment"), fe.get("axial")])
         section.table(["hinge", *[f"{pretty(n)} (MPa)" for n in names if n != "fem"], "FE von Mises (MPa)",
                        "FE principal (MPa)", "closed form from FE forces (MPa)", "K_t", "FE moment (N m)",
@@ -456,6 +459,8 @@ def statics_section(doc: HtmlDocument, comparison) -> dict:
                       notes=["FE: the largest stress over the notch, at the elements' nodes; closed form: K_t 6 |M| / "
                              "(b t^2) + |N| / (b t) with the FE section forces at the thinnest section (the "
                              "axial part without a concentration factor)",
+                             "sharp corner: where a leaf meets a body the elastic stress is singular, so the FE "
+                             "peak grows with every mesh refinement; the FE stroke then uses the closed form",
                              "PRB: the largest stress along the hinge from its moment, shear and axial force at "
                              "the neck centre (revolute model: K theta and the joint force from the bodies' "
                              "equilibrium; compliance model: the element's end forces)"])
