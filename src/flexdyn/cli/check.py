@@ -7,6 +7,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from ._common import console, load_mechanism, print_json, set_option
+from ._stages import stage_clock
 
 __all__ = ["check", "examples", "register"]
 
@@ -96,10 +97,13 @@ def check(
     set_: list[str] = set_option(),
 ) -> None:
     """Validate a description and summarise it: bodies, hinges, ports, actuators, sensors, masses, mobility."""
-    mech = load_mechanism(file, overrides=set_) if set_ else load_mechanism(file)
-    from ..mechanism import summary
+    with stage_clock(json) as clock:
+        clock(f"load and validate {file}")
+        mech = load_mechanism(file, overrides=set_) if set_ else load_mechanism(file)
+        from ..mechanism import summary
 
-    data = summary(mech)
+        clock("summary")
+        data = summary(mech)
     if json:
         print_json(data)
         return
