@@ -5,6 +5,9 @@ Run:  .venv/bin/python bench/paper_speed.py                    (5 runs of each m
 
 Every run is a fresh process, so imports are paid as a user pays them. ``process`` runs ``flexdyn paper --out``
 (and ``--lumped-only``) and reads the child's CPU time (user + system, ``getrusage``) beside its wall time.
+``imports`` is the floor under it that no change in flexdyn can remove: a process that only imports the
+third-party modules a ``flexdyn paper`` process has loaded at its end (numpy, scipy, matplotlib, gmsh, ...;
+found once, by a child that runs the study).
 ``stages`` runs ``flexdyn.paper.paper_study`` in a child that times each registered section, every figure
 rendering (``flexdyn.report.figures.render``) and the imports. With ``--against``, the other tree (e.g. a
 ``git archive`` of an older commit) is put first on ``PYTHONPATH`` and its runs alternate with this tree's, so
@@ -52,6 +55,38 @@ print(json.dumps(found))
 """
 
 
+# The child that lists the third-party modules a whole study leaves loaded (not flexdyn's, not the standard
+# library's, no private submodule: importing the public ones loads those)
+_MODULES_CHILD = r"""
+import sys, sysconfig
+from flexdyn.cli import main
+main(["paper", "--out", sys.argv[1]])
+stdlib = sysconfig.get_paths()["stdlib"]
+found = []
+for name, module in list(sys.modules.items()):
+    path = getattr(module, "__file__", None) or ""
+    if (path and not path.startswith(stdlib) or "site-packages" in path) and not name.startswith("flexdyn") \
+            and not any(part.startswith("_") for part in name.split(".")):
+        found.append(name)
+print(" ".join(sorted(found)))
+"""
+
+
+def paper_modules(scratch: str) -> list[str]:
+    """The public third-party modules loaded at the end of a ``flexdyn paper`` process."""
+    done = subprocess.run([sys.executable, "-c", _MODULES_CHILD, str(Path(scratch) / "modules")], check=True,
+                          capture_output=True, text=True)
+    return done.stdout.strip().splitlines()[-1].split()  # the last line: the study prints its summary first
+
+
+def run_imports(modules: list[str]) -> tuple[float, float]:
+    """CPU and wall time of a process that imports ``modules`` and does nothing else, s."""
+    code = "import importlib, sys\nfor name in sys.argv[1:]:\n    importlib.import_module(name)"
+    cpu, wall = _child_cpu(), time.perf_counter()
+    subprocess.run([sys.executable, "-c", code, *modules], check=True)
+    return _child_cpu() - cpu, time.perf_counter() - wall
+
+
 def _child_cpu() -> float:
     usage = resource.getrusage(resource.RUSAGE_CHILDREN)
     return usage.ru_utime + usage.ru_stime
@@ -88,7 +123,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=5, help="runs of each measure (default 5)")
     parser.add_argument("--against", help="another source tree (its src folder), run alternately with this one")
-    parser.add_argument("--skip", nargs="*", default=(), choices=("process", "lumped", "stages"),
+    parser.add_argument("--skip", nargs="*", default=(), choices=("process", "lumped", "imports", "stages"),
                         help="measures to leave out")
     options = parser.parse_args()
     trees = {"this tree": None, **({f"other: {options.against}": options.against} if options.against else {})}
@@ -96,7 +131,10 @@ def main() -> None:
     measures = {"process": ["paper"], "lumped": ["paper", "--lumped-only"]}
     results: dict[tuple[str, str], list] = {}
     with tempfile.TemporaryDirectory() as scratch:
+        modules = [] if "imports" in options.skip else paper_modules(scratch)
         for run in range(options.runs):
+            if modules:
+                results.setdefault(("dependencies", "imports"), []).append(run_imports(modules))
             for name, tree in trees.items():
                 for measure, args in measures.items():
                     if measure not in options.skip:
@@ -110,7 +148,8 @@ def main() -> None:
     for (name, measure), found in results.items():
         if measure == "stages":
             continue
-        label = "flexdyn paper" + (" --lumped-only" if measure == "lumped" else "")
+        label = {"lumped": "flexdyn paper --lumped-only", "imports": f"import of {len(modules)} modules"}.get(
+            measure, "flexdyn paper")
         print(f"{name:<40} {label:<30} CPU {_spread([c for c, _ in found])}   wall {_spread([w for _, w in found])}")
     for name in trees:
         found = results.get((name, "stages"))
