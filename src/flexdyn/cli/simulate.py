@@ -131,7 +131,7 @@ def simulate(
         if chosen in FE_MODELS and mech.lumped is None:
             from ..compare import with_fe_hinges  # the FE: only for an FE hinge model
 
-            clock(f"FE hinge models of {file} ({chosen})")
+            clock(f"FE hinge models of {mech.name!r} ({chosen})")
             mech = with_fe_hinges(mech, chosen)
         clock("PRB model")
         model = prb.build(mech, hinge_model=hinge_model)
