@@ -143,7 +143,8 @@ def _print(data: dict) -> None:
         console.print(f"warning: {warning}", style="yellow")
 
 
-def _figures(folder: Path, model, modes) -> list[str]:
+def _figures(folder: Path, model, modes, progress: Callable[[str], None]) -> list[str]:
+    """The figures of ``--out`` (PNG and SVG each), each a stage of ``progress``; the file names written."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -152,44 +153,41 @@ def _figures(folder: Path, model, modes) -> list[str]:
     from ..prb.plots import draw_mechanism, draw_modes
 
     written = []
-    if model.hinge_model != "lumped":
-        ax = draw_mechanism(model.mechanism)
+
+    def save(fig, name: str) -> None:
         for ext in ("png", "svg"):
-            ax.figure.savefig(folder / f"mechanism.{ext}", dpi=150)
-            written.append(f"mechanism.{ext}")
-        plt.close(ax.figure)
-        fig = draw_modes(model, modes)
-        for ext in ("png", "svg"):
-            fig.savefig(folder / f"modes.{ext}", dpi=150)
-            written.append(f"modes.{ext}")
+            fig.savefig(folder / f"{name}.{ext}", dpi=150)
+            written.append(f"{name}.{ext}")
         plt.close(fig)
+
+    if model.hinge_model != "lumped":
+        progress("figure mechanism")
+        save(draw_mechanism(model.mechanism).figure, "mechanism")
+        progress("figure modes")
+        save(draw_modes(model, modes), "modes")
     real_ports = [p for p in model.ports if model.port_units[p] == "m"]
     positive = modes.frequencies[modes.frequencies > 0]
     if real_ports and positive.size:
         from .. import prb
 
+        progress("figure frf")
         source = "input" if "input" in real_ports else real_ports[0]
         f = np.geomspace(positive[0] / 10, positive[-1] * 3, 800)
         fig = prb.frf(model, f, [source], real_ports).plot()
         fig.suptitle(f"{model.mechanism.name}: receptance from '{source}'", fontsize=9)
-        for ext in ("png", "svg"):
-            fig.savefig(folder / f"frf.{ext}", dpi=150)
-            written.append(f"frf.{ext}")
-        plt.close(fig)
-    ax = modes.plot()
-    for ext in ("png", "svg"):
-        ax.figure.savefig(folder / f"frequencies.{ext}", dpi=150)
-        written.append(f"frequencies.{ext}")
-    plt.close(ax.figure)
+        save(fig, "frf")
+    progress("figure frequencies")
+    save(modes.plot().figure, "frequencies")
     return written
 
 
-def _write_outputs(out: Path, data: dict, model, modes) -> list[str]:
-    """Figures, analysis.json and mode_shapes.csv in the folder ``out``; the paths written."""
+def _write_outputs(out: Path, data: dict, model, modes, progress: Callable[[str], None]) -> list[str]:
+    """Figures, analysis.json and mode_shapes.csv in the folder ``out``, a stage each; the paths written."""
     from ..outputs import output_folder, write_json
 
     with output_folder(out, "--out") as staging:
-        files = _figures(staging, model, modes)
+        files = _figures(staging, model, modes, progress)
+        progress("files")
         write_json(staging / "analysis.json", data)
         with open(staging / "mode_shapes.csv", "w", newline="") as handle:
             writer = csv.writer(handle)
@@ -223,8 +221,7 @@ def analyze(
         mech = load_mechanism(file, hinge_model=hinge_model, overrides=set_)
         data, model, modes = analysis(mech, hinge_model, safety_factor, progress=clock)
         if out is not None:
-            clock("figures and files")
-            data["files"] = _write_outputs(out, data, model, modes)
+            data["files"] = _write_outputs(out, data, model, modes, clock)
     if json_output:
         print_json(data)
         return
