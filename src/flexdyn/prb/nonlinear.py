@@ -38,7 +38,10 @@ from ..results import TimeResponse
 from .bodies import rotation
 from .response import initial_state
 
-__all__ = ["NonlinearPRB", "simulate_nonlinear"]
+__all__ = ["Mobility", "NonlinearPRB", "evaluation_budget", "mobility", "simulate_nonlinear"]
+
+#: Second-order residual, relative to the largest second-order term, above which a motion breaks the joints.
+_LOCK_TOLERANCE = 1e-6
 
 
 def _rot_prime(phi: float) -> np.ndarray:
@@ -298,8 +301,103 @@ class NonlinearPRB:
         return dq, dv
 
 
+@dataclass(frozen=True)
+class Mobility:
+    """How the joints of a PRB model constrain its large-rotation motion (:func:`mobility`).
+
+    Attributes
+    ----------
+    constraints : int
+        Revolute constraint rows (two per joint between bodies).
+    redundant : int
+        Rows beyond the rank of the constraint Jacobian at the drawn configuration.
+    first_order : int
+        Dimension of the first-order motions (the Jacobian's null space).
+    locked : bool
+        True when every first-order motion with rotation breaks a redundant constraint at second order: the
+        rigid links cannot move at finite rotation (a stage guided from both sides on opposite arcs).
+    lock_measure : float
+        The smallest second-order residual of a unit first-order motion over the largest second-order term
+        (0: some motion is compatible at second order).
+    """
+
+    constraints: int
+    redundant: int
+    first_order: int
+    locked: bool
+    lock_measure: float
+
+    def message(self, name: str) -> str:
+        """One line: why the large-rotation rigid-link model of mechanism ``name`` cannot move."""
+        return (f"mechanism '{name}' is over-constrained for the large-rotation rigid-link PRB: {self.redundant} of "
+                f"its joints' {self.constraints} constraints are redundant and its links cannot move at finite "
+                "rotation (every motion breaks a joint at second order, as for a stage guided from both sides on "
+                "arcs that curve opposite ways), so the model locks; the real part moves by its hinges' "
+                "stretching, which the large-rotation PRB lacks: use the linear response (small motion; the "
+                "compliance hinge model includes the stretching)")
+
+
+def mobility(system: NonlinearPRB) -> Mobility:
+    """The redundant constraints of ``system`` and whether its links lock at finite rotation.
+
+    The second-order test: along a motion ``q(s) = v s + w s^2 / 2`` the joints need ``Phi_q w = gamma(v)``
+    (:meth:`NonlinearPRB.constraints`), solvable only when ``gamma(v)`` has no part on the redundant directions
+    ``P`` (the left null space of ``Phi_q``). ``gamma`` is linear in the squares of the bodies' rotation rates,
+    so ``P^T gamma(N a)`` is a set of quadratic forms in the first-order coordinates ``a``; the links lock when
+    none but ``a = 0`` (or a motion without rotation) zeroes them all.
+
+    Parameters
+    ----------
+    system : NonlinearPRB
+        The large-rotation equations of a PRB model.
+
+    Returns
+    -------
+    Mobility
+
+    Examples
+    --------
+    >>> from flexdyn.prb import build
+    >>> from flexdyn.prb.generators import lever
+    >>> m = mobility(NonlinearPRB(build(lever(stiffness=417.14))))
+    >>> m.redundant, m.locked
+    (0, False)
+    """
+    zero = np.zeros(system.n)
+    _, J, _ = system.constraints(zero, zero)
+    if J.shape[0] == 0:
+        return Mobility(0, 0, system.n, False, 0.0)
+    U, S, Vt = np.linalg.svd(J)
+    rank = int(np.sum(S > 1e-10 * S[0]))
+    N = Vt[rank:].T
+    redundant = J.shape[0] - rank
+    if redundant == 0 or N.shape[1] == 0:
+        return Mobility(J.shape[0], redundant, N.shape[1], False, 0.0)
+    rates = [np.eye(system.n)[3 * i + 2] for i in range(len(system.names))]
+    G = np.column_stack([system.constraints(zero, e)[2] for e in rates])  # gamma per unit squared rate
+    C, R = U[:, rank:].T @ G, N[2::3]
+    scale = np.linalg.norm(G, 2) * np.linalg.norm(R, 2) ** 2
+    measure = _smallest_residual(C, R) / scale if scale > 0 else 0.0
+    return Mobility(J.shape[0], redundant, N.shape[1], bool(measure > _LOCK_TOLERANCE), float(measure))
+
+
+def _smallest_residual(C: np.ndarray, R: np.ndarray) -> float:
+    """min over unit ``a`` of ``|C (R a)^2|``: exact for one first-order motion, else a multi-start search."""
+    def residual(a):
+        a = a / np.linalg.norm(a)
+        return float(np.linalg.norm(C @ (R @ a) ** 2))
+
+    d = R.shape[1]
+    if d == 1:
+        return residual(np.ones(1))
+    from scipy.optimize import minimize  # only for a redundant linkage with several motions
+
+    starts = [*np.eye(d), *np.random.default_rng(0).standard_normal((4, d))]
+    return min(float(minimize(lambda a: residual(a) ** 2, a0, method="BFGS").fun) ** 0.5 for a0 in starts)
+
+
 def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None, rtol: float = 1e-10,
-                       atol: float = 1e-14) -> TimeResponse:
+                       atol: float = 1e-14, max_evaluations: int | None = None) -> TimeResponse:
     """Large-rotation response of a PRB model to ``excitations`` (same kinds as :func:`~flexdyn.prb.response`).
 
     Initial displacements use the linear static shape, projected onto the joint constraints (so the port starts
@@ -320,17 +418,30 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
     atol : float
         Absolute tolerance on the coordinates, m or rad; the velocities get ``atol`` times the highest natural
         angular frequency of the linear model.
+    max_evaluations : int, optional
+        Most evaluations of the equations of motion before the run stops with a message (default
+        :func:`evaluation_budget`: 2000 per period of the highest linear mode over ``t``, at least 50 000).
 
     Returns
     -------
     TimeResponse
         Displacement (m), velocity (m/s) and acceleration (m/s^2) along each port's direction; the largest
         constraint violation is in ``method``.
+
+    Raises
+    ------
+    InputError
+        For a model that is not a drawn PRB one, bad output times, links that lock at finite rotation
+        (:func:`mobility`: refused before any integration), and an integration that runs out of
+        ``max_evaluations`` (its step size collapsed) or fails.
     """
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or len(t) < 1 or t[0] < 0 or np.any(np.diff(t) <= 0):
         raise InputError("t: the output times must increase strictly from >= 0", parameter="t")
     system = NonlinearPRB(model)
+    links = mobility(system)
+    if links.locked:
+        raise InputError(links.message(model.mechanism.name), parameter="model")
     excitations = list(excitations)
     channels = list(model.ports) if channels is None else channels
     for c in channels:
@@ -342,7 +453,8 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
     def forces(time):
         return [(e.port, float(e.force(np.array([time]))[0])) for e in drives]
 
-    states = _integrate(system, forces, y0, t, _break_times(drives), rtol, atol)
+    budget = max_evaluations if max_evaluations is not None else evaluation_budget(model, float(t[-1] - t[0]))
+    states = _integrate(system, forces, y0, t, _break_times(drives), (rtol, atol), budget)
     readings, violation = _port_readings(system, forces, states, t, channels)
     return TimeResponse(
         t=t, displacement={c: readings[c][0] for c in channels}, velocity={c: readings[c][1] for c in channels},
@@ -365,12 +477,42 @@ def _break_times(drives) -> list[float]:
     return sorted(breaks)
 
 
-def _integrate(system: NonlinearPRB, forces, y0: np.ndarray, t: np.ndarray, breaks: list[float], rtol: float,
-               atol: float) -> np.ndarray:
-    """States ``[dq, dv]`` at the output times ``t``, shape (2 n, len(t)): DOP853 from break to break."""
+def evaluation_budget(model, duration: float) -> int:
+    """Default most evaluations of the large-rotation equations over ``duration``, s: 2000 per period of the
+    highest linear mode, at least 100 000 (a smooth run takes tens per period; DOP853 makes 12 per step).
+
+    Parameters
+    ----------
+    model : LinearModel
+        The PRB model.
+    duration : float
+        Simulated time, s.
+
+    Returns
+    -------
+    int
+    """
+    highest = np.sqrt(max(scipy.linalg.eigvalsh(model.K, model.M).max(), 1.0)) / (2 * np.pi)
+    return int(max(50_000, 2000 * highest * duration))
+
+
+class _OutOfBudget(Exception):
+    """Raised inside the right-hand side when the evaluation budget is spent."""
+
+
+def _integrate(system: NonlinearPRB, forces, y0: np.ndarray, t: np.ndarray, breaks: list[float], tolerance,
+               budget: int) -> np.ndarray:
+    """States ``[dq, dv]`` at the output times ``t``, shape (2 n, len(t)): DOP853 from break to break, within
+    ``budget`` evaluations of the equations (``tolerance``: rtol, atol)."""
     n, model = system.n, system.model
+    rtol, atol = tolerance
+    spent = [0, 0.0]
 
     def rhs(time, y):
+        spent[0] += 1
+        spent[1] = max(spent[1], time)
+        if spent[0] > budget:
+            raise _OutOfBudget
         return np.concatenate([y[n:], system.accelerations(time, y[:n], y[n:], forces)])
 
     edges = [0.0, *(b for b in breaks if 0.0 < b < t[-1]), t[-1]]
@@ -391,8 +533,14 @@ def _integrate(system: NonlinearPRB, forces, y0: np.ndarray, t: np.ndarray, brea
         t_eval = t[inside]
         if not (t_eval.size and t_eval[-1] == hi):
             t_eval = np.append(t_eval, hi)
-        sol = solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=rtol, atol=tolerances,
-                        t_eval=t_eval, max_step=0.1 / highest)
+        try:
+            sol = solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=rtol, atol=tolerances,
+                            t_eval=t_eval, max_step=0.1 / highest)
+        except _OutOfBudget:
+            raise InputError(f"nonlinear simulation stopped at t = {spent[1]:.3g} s of {t[-1]:.3g} s after {budget} "
+                             "evaluations of the equations (max_evaluations): the integrator's step collapsed, as "
+                             "when the links bind at finite rotation or the model is stiff; use the linear "
+                             "response, a shorter duration, or a larger budget", parameter="max_evaluations") from None
         if not sol.success:
             raise InputError(f"nonlinear simulation failed at t = {sol.t[-1]:g} s: {sol.message}")
         states[:, inside] = sol.y[:, :int(inside.sum())]
