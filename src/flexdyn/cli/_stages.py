@@ -1,7 +1,7 @@
 """Progress of a long command on a terminal: each stage and its wall time (:class:`StageClock`).
 
-The same clock as :mod:`flexdyn.cli.report`'s, in a module that imports no command: ``analyze`` (which ``compare``
-imports) and the other commands use it without an import cycle through ``report`` -> ``compare`` -> ``analyze``.
+Every long command's clock, in a module that imports no command (so ``analyze``, which ``compare`` imports, has
+it without an import cycle through ``report`` -> ``compare`` -> ``analyze``).
 """
 
 from __future__ import annotations

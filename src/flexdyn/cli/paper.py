@@ -72,7 +72,7 @@ def register(app: typer.Typer) -> None:
         experiment, lumped_dynamics, versions) unless --lumped-only.
         """
         from ..outputs import output_folder
-        from .report import stage_clock
+        from ._stages import stage_clock
 
         if lumped_only:
             from ..paper import LUMPED_KEYS, reproduce
