@@ -21,7 +21,8 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["MAX_SAMPLES", "PortSimulation", "check_samples", "default_duration", "simulate_ports"]
+__all__ = ["MAX_SAMPLES", "PortSimulation", "check_samples", "default_duration", "peak_hinge_stresses",
+           "simulate_ports"]
 
 #: Most output times one run takes: the exact response keeps a few complex arrays of (state modes x samples).
 MAX_SAMPLES = 10_000_000
@@ -46,7 +47,14 @@ class PortSimulation:
     results : dict of str to TimeResponse
         ``"linear"`` (exact), and ``"nonlinear"`` (large rotations) when requested.
     warnings : tuple of str
-        Output times too sparse for the first mode or a harmonic force; a hinge model that does not apply.
+        Output times too sparse for the first mode or a harmonic force; a hinge model that does not apply; a
+        hinge stress above the allowable or the yield strength; redundant joints in the large-rotation model.
+    hinge_stresses : dict of str to float
+        Peak stress of each hinge over the linear response, Pa (:func:`peak_hinge_stresses`); empty for a model
+        without hinge profiles or a yield strength.
+    stress_limits : dict of str to float
+        ``yield`` strength and ``allowable`` stress (yield / ``safety_factor``), Pa, and ``safety_factor``;
+        empty without a yield strength.
     """
 
     model: Any
@@ -55,6 +63,8 @@ class PortSimulation:
     samples: int
     results: dict[str, Any] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
+    hinge_stresses: dict[str, float] = field(default_factory=dict)
+    stress_limits: dict[str, float] = field(default_factory=dict)
 
     def summary(self) -> list[dict]:
         """One row per model and channel: the peaks of |x|, |v|, |a| and x at the end.
@@ -99,15 +109,17 @@ class PortSimulation:
         -------
         dict
             ``mechanism``, ``hinge_model``, ``duration`` (s), ``samples``, ``excitations`` (descriptions with
-            units), ``methods`` (model -> how it was computed), ``channels`` (:meth:`summary`), ``warnings``, and
-            ``nonlinear_vs_linear`` after a nonlinear run.
+            units), ``methods`` (model -> how it was computed), ``channels`` (:meth:`summary`), ``warnings``,
+            ``hinge_stresses`` (peak over the linear response per hinge, Pa), ``stress_limits`` (``yield``,
+            ``allowable`` Pa, ``safety_factor``), and ``nonlinear_vs_linear`` after a nonlinear run.
         """
         model = self.model
         data = {"mechanism": model.mechanism.name, "hinge_model": self.hinge_model, "duration": self.duration,
                 "samples": self.samples,
                 "excitations": [e.describe(model.port_units[e.port]) for e in self.excitations],
                 "methods": {k: r.method for k, r in self.results.items()}, "channels": self.summary(),
-                "warnings": list(self.warnings)}
+                "warnings": list(self.warnings), "hinge_stresses": dict(self.hinge_stresses),
+                "stress_limits": dict(self.stress_limits)}
         if "nonlinear" in self.results:
             data["nonlinear_vs_linear"] = self.nonlinear_vs_linear()
         return data
@@ -231,8 +243,80 @@ def _check(model, excitations, duration, samples: int, names: dict, labels) -> f
     return total
 
 
+def peak_hinge_stresses(model, excitations, linear) -> dict[str, float]:
+    """Peak stress of each hinge over a linear response, Pa, from the static stresses per unit load.
+
+    The static loads at the excited ports that give the response's displacements there,
+    ``f(t) = G_EE^-1 x_E(t)`` (``G`` the port compliance), load each hinge with the sum of its internal forces
+    per unit load at each port (:func:`flexdyn.prb.static`, ``details["hinge_forces"]``, the pin model's with
+    its shear and axial force); the stress is exact for one excited port (it scales with ``|f|``) and is taken
+    at the 20 output times of the largest bound ``sum_k |f_k| sigma_k`` for several. Quasi-static: the
+    hinges' load follows the deflection shape of the excited ports (inertia loads of higher modes are missed).
+
+    Parameters
+    ----------
+    model : LinearModel
+        From :func:`flexdyn.prb.build`.
+    excitations : sequence of Excitation
+        The excitations of the response (their ports are the loaded ones).
+    linear : TimeResponse
+        The linear response, with every excited port among its channels.
+
+    Returns
+    -------
+    dict of str to float
+        Peak stress by hinge, Pa; empty when no hinge has a profile and a yield strength, or the stiffness
+        leaves a motion free.
+    """
+    from .static import static
+    from .strength import hinge_stress
+
+    ports = list(dict.fromkeys(e.port for e in excitations))
+    try:
+        units = [static(model, input_port=p, force=1.0) for p in ports]
+    except InputError:  # a free motion: no static stresses
+        return {}
+    G = np.array([[u.details["displacements"][r] for u in units] for r in ports])
+    f = np.linalg.lstsq(G, np.array([linear.displacement[p] for p in ports]), rcond=1e-12)[0]
+    mech, peaks = model.mechanism, {}
+    for h in units[0].hinge_stresses:
+        L = np.array([[u.details["hinge_forces"][h][k] for k in ("moment", "shear", "axial")] for u in units])
+        bound = np.abs(f).T @ np.array([u.hinge_stresses[h] for u in units])
+        moments = L.T @ f[:, np.argsort(bound)[-20:]]
+        peaks[h] = max(hinge_stress(mech.hinge(h).profile, m, n, mech.thickness, shear=v) for m, v, n in moments.T)
+    return peaks
+
+
+def _stress_warnings(stresses: dict[str, float], limits: dict[str, float]) -> list[str]:
+    """A warning for the hinges above the allowable stress, and one for those above the yield strength."""
+    if not limits:
+        return []
+    def listed(level):
+        return ", ".join(f"'{h}' {s / 1e6:.4g} MPa" for h, s in stresses.items() if s > level)
+
+    warnings = []
+    if any(s > limits["allowable"] for s in stresses.values()):
+        warnings.append(f"peak hinge stress above the allowable {limits['allowable'] / 1e6:.4g} MPa (yield "
+                        f"{limits['yield'] / 1e6:.4g} MPa / safety factor {limits['safety_factor']:g}): "
+                        f"{listed(limits['allowable'])}")
+    if any(s > limits["yield"] for s in stresses.values()):
+        warnings.append(f"peak hinge stress above the yield strength {limits['yield'] / 1e6:.4g} MPa: "
+                        f"{listed(limits['yield'])}; the response leaves the elastic range: the linear model "
+                        "no longer applies")
+    return warnings
+
+
+def _stresses(model, excitations, linear, safety_factor: float):
+    """Peak hinge stresses of the linear response, the stress limits, and their warnings."""
+    yield_strength = model.mechanism.material.yield_strength if model.mechanism.material else None
+    stresses = peak_hinge_stresses(model, excitations, linear) if yield_strength else {}
+    limits = ({"yield": float(yield_strength), "allowable": float(yield_strength) / safety_factor,
+               "safety_factor": float(safety_factor)} if yield_strength else {})
+    return stresses, limits, _stress_warnings(stresses, limits)
+
+
 def simulate_ports(model, excitations, duration: float | None = None, samples: int = 4001, *,
-                   nonlinear: bool = False, hinge_model: str | None = None,
+                   nonlinear: bool = False, hinge_model: str | None = None, safety_factor: float = 2.0,
                    names: dict[str, str] | None = None, labels=None,
                    progress: Callable[[str], None] | None = None) -> PortSimulation:
     """The time response of ``model`` at its ports: exact for the linear model, optionally with large rotations.
@@ -253,6 +337,8 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     hinge_model : str, optional
         The hinge model asked for when ``model`` was built: a warning says when it does not apply (a lumped
         description has no drawn hinges).
+    safety_factor : float
+        Allowable hinge stress = yield strength / ``safety_factor`` (a warning above it, another above yield).
     names : dict of str to str, optional
         How the caller calls ``duration``, ``samples`` and ``hinge_model`` in messages (default: those names).
     labels : sequence of str, optional
@@ -299,7 +385,22 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     except MemoryError:
         raise InputError(f"{_named(names['samples'], samples)}: not enough memory for {samples} output times of a "
                          f"{model.dof}-DOF model; use fewer samples", parameter="samples") from None
+    stresses, limits, stress_warnings = _stresses(model, excitations, results["linear"], safety_factor)
     if nonlinear:
         progress("large-rotation response")
         results["nonlinear"] = simulate_nonlinear(model, list(excitations), t)
-    return PortSimulation(model, excitations, total, samples, results, tuple(warnings))
+        warnings += _redundancy_warning(model)
+    return PortSimulation(model, excitations, total, samples, results, (*warnings, *stress_warnings), stresses,
+                          limits)
+
+
+def _redundancy_warning(model) -> list[str]:
+    """A warning for redundant joints that still let the large-rotation model move (a locked one is refused)."""
+    from .nonlinear import NonlinearPRB, mobility
+
+    links = mobility(NonlinearPRB(model))
+    if not links.redundant:
+        return []
+    return [f"{links.redundant} of the joints' {links.constraints} constraints are redundant: the large-rotation "
+            "model moves only as far as the redundant links stay exactly compatible (as drawn), with no hinge "
+            "stretching; a part whose links are not exactly parallel or equal binds sooner"]
