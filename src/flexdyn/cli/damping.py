@@ -271,14 +271,14 @@ def damping(
     out: Annotated[Path | None, typer.Option(help="folder for figures and damping.json")] = None,
 ) -> None:
     """``flexdyn damping``: parse the options, :func:`flexdyn.identify.damping_study`, render the study."""
-    from ..identify import damping_study
-
     check_target(out, "--out")  # before the work, not after
     before_files, after_files = _split_after(list(files or []))
     band_hz = _parse_band(band)
     with stage_clock(as_json) as clock:
         try:
             clock("read records" if synthetic is None else "synthetic records")
+            from ..identify import damping_study  # scipy: part of the first stage, not before it
+
             if synthetic is not None:
                 before, after = _synthetic_records(synthetic, before_files + after_files, seed, save, quiet=as_json)
             else:

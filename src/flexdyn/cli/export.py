@@ -61,13 +61,13 @@ def export(
         raise InputError(f"--idealization {idealization}: must be plane-stress, plane-strain or 3d",
                          parameter="idealization")
     check_file(out, "--out")  # before the work: a file flexdyn did not write is never replaced
-    from ..cad.export import FORMATS
-    from ..cad.export import export as write
-
     options = {"idealization": idealization, "n_modes": modes, "elements_across_neck": elements_across_neck} \
         if format is Format.inp else {}
     with stage_clock(json_output) as clock:
         clock(f"load {file}")
+        from ..cad.export import FORMATS  # shapely and the writers: part of the first stage, not before it
+        from ..cad.export import export as write
+
         mech = load_mechanism(file, overrides=set_)
         clock(f"{_WHAT[format]} of {file}")
         with output_file(out, format.value, "--out") as part:  # all or nothing, also when killed

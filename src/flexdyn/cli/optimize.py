@@ -54,8 +54,6 @@ def optimize(
     out: Path = typer.Option(None, "--out", help="Folder: report.md, the history figure, optimize.json."),
 ) -> None:
     """Constrained optimisation (SLSQP on the PRB model), the optimum verified by plane-stress FE."""
-    from ..design._spec import template_of  # scipy and pint: when the command runs
-    from ..design.optimize import optimize as run
     from ..mechanism import resolve
 
     check_target(out, "--out")
@@ -63,6 +61,9 @@ def optimize(
     fem = False if no_fem else {"elements_across_neck": elements_across_neck}
     with stage_clock(json_output) as clock:
         clock(f"load {file}")
+        from ..design._spec import template_of  # scipy and pint: when the command runs, in its first stage
+        from ..design.optimize import optimize as run
+
         tpl = template_of(file, hinge_model)
         result = run(tpl, vary, objective, constraint or [], hinge_model=hinge_model, fixed=parse_set(sets),
                      fem=fem, safety_factor=safety_factor, force=force, progress=clock)

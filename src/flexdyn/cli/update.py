@@ -50,13 +50,14 @@ def update(
     json_output: bool = typer.Option(False, "--json", help="Print machine-readable results (SI units)."),
 ) -> None:
     """Model updating: least squares for the parameters that reproduce the measured modes, with their std."""
-    from ..design._spec import template_of  # scipy and pint: when the command runs
-    from ..design.update import update as run
     from ..mechanism import resolve
 
     loaded.append(str(resolve(file)))
     with stage_clock(json_output) as clock:
         clock(f"load {file}")
+        from ..design._spec import template_of  # scipy and pint: when the command runs, in its first stage
+        from ..design.update import update as run
+
         tpl = template_of(file, hinge_model)
         result = run(tpl, _measured(measured), vary, analysis=analysis, fixed=parse_set(sets), progress=clock)
     if json_output:
