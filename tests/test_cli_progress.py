@@ -65,7 +65,8 @@ CASES = {
 #: codes that hide the cursor while the status line runs).
 STAGE_LINE = re.compile(r"^(?:\x1b\[[^a-zA-Z]*[a-zA-Z])*  \S.*: \d+\.\d\d s$", re.MULTILINE)
 
-#: Entries of the JSON that name the files a run wrote (a fresh path per run), left out of the comparison.
+#: Entries of the JSON that name the files a run wrote (a fresh path per run) or where a result came from (an FE
+#: hinge "computed" on the first run, from the "cache" on the next), left out of the comparison.
 _PATHS = ("file", "written", "files", "source", "record")
 
 
