@@ -116,19 +116,23 @@ def import_drawing(
     json_output: bool = typer.Option(False, "--json", help="Print the hinges and bodies as JSON (SI units)."),
 ) -> None:
     """A mechanism description from a DXF drawing: notch hinges recognised, bodies cut between them."""
-    from ..cad.importer import import_dxf
-
     written = _targets(out, figure)
     if tolerance is not None and not (math.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"--tolerance {tolerance:g}: must be a positive length in the drawing's unit",
                          parameter="tolerance")
     with stage_clock(json_output) as clock:
         clock(f"read {drawing.name}, recognise its hinges and bodies")
+        from ..cad.importer import import_dxf  # ezdxf and shapely: part of the first stage, not before it
+
         result = import_dxf(drawing, thickness=_thickness(thickness), material=material,
                             ground=[_point(g) for g in ground or []], layer=layer, units=units,
                             tolerance=tolerance, name=name, options=_OPTIONS)
+        drawn = None
+        if figure:
+            clock("figure: the hinges over the outline")
+            drawn = result.plot()
         clock("description and figure files" if figure else "description file")
-        _write(written, result.text, result.plot() if figure else None)
+        _write(written, result.text, drawn)
     if json_output:
         print_json({**result.to_dict(), "written": [str(p) for p in written]})
         return
