@@ -70,6 +70,9 @@ def test_a_third_parallel_link_is_redundant_but_moves_with_a_warning():
     # 1 % leaves room for the integrator and is far below a locked response (100 %).
     run = simulate_ports(model, [prb.Excitation("step", "edge", 0.1)], 0.01, 201, nonlinear=True)
     assert run.nonlinear_vs_linear()["edge"] < 0.01
+    # The large-rotation stresses (peak rotation x static stress per radian) match the linear ones to the same 1 %.
+    for h, stress in run.hinge_stresses["linear"].items():
+        assert run.hinge_stresses["nonlinear"][h] == pytest.approx(stress, rel=0.01)
     assert any("1 of the joints' 12 constraints are redundant" in w for w in run.warnings)
 
 
@@ -109,9 +112,9 @@ def test_peak_hinge_stress_of_a_step_and_its_warnings(force, warned):
     run = simulate_ports(_model(SINGLE), [prb.Excitation("step", "edge", force)], samples=4001)
     # An undamped step peaks at twice the static deflection, so each leaf at 2 F sigma_1; the output times
     # (4001 over 20 periods, 200 per period) catch the peak to 1 - cos(pi / 200) = 1.2e-4.
-    for stress in run.hinge_stresses.values():
+    for stress in run.hinge_stresses["linear"].values():
         assert stress == pytest.approx(2 * force * SIGMA_PER_N, rel=2e-4)
-    assert set(run.hinge_stresses) == {"A1", "A2", "B1", "B2"}
+    assert set(run.hinge_stresses) == {"linear"} and set(run.hinge_stresses["linear"]) == {"A1", "A2", "B1", "B2"}
     assert run.stress_limits == {"yield": YIELD, "allowable": YIELD / 2, "safety_factor": 2.0}
     stress_warnings = [w for w in run.warnings if "peak hinge stress" in w]
     assert len(stress_warnings) == len(warned)
@@ -119,5 +122,5 @@ def test_peak_hinge_stress_of_a_step_and_its_warnings(force, warned):
         assert "966 MPa" in stress_warnings[1]
         assert "the linear model no longer applies" in stress_warnings[1]
     data = json.loads(json.dumps(run.to_dict()))
-    assert data["hinge_stresses"]["A1"] == pytest.approx(2 * force * SIGMA_PER_N, rel=2e-4)
+    assert data["hinge_stresses"]["linear"]["A1"] == pytest.approx(2 * force * SIGMA_PER_N, rel=2e-4)
     assert data["stress_limits"]["allowable"] == YIELD / 2

@@ -194,10 +194,10 @@ def _render(data: dict, out: Path | None) -> None:
         console.print(f"  {label}: {method}")
     for warning in data["warnings"]:
         console.print(f"  [bold]warning[/bold]: {escape(warning)}", markup=True)
-    if data["hinge_stresses"]:
-        limits = data["stress_limits"]
-        peaks = ", ".join(f"{escape(h)} {s / 1e6:.4g} MPa" for h, s in data["hinge_stresses"].items())
-        console.print(f"  peak hinge stress (linear response): {peaks} (allowable {limits['allowable'] / 1e6:.4g} MPa, "
+    limits = data["stress_limits"]
+    for label, stresses in data["hinge_stresses"].items():
+        peaks = ", ".join(f"{escape(h)} {s / 1e6:.4g} MPa" for h, s in stresses.items())
+        console.print(f"  peak hinge stress ({label}): {peaks} (allowable {limits['allowable'] / 1e6:.4g} MPa, "
                       f"yield {limits['yield'] / 1e6:.4g} MPa)")
     table = Table(show_edge=False)
     for c in ("model", "channel", "max |x|", "max |v|", "max |a|", "x(end)"):

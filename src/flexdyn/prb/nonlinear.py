@@ -111,7 +111,7 @@ class NonlinearPRB:
             if a.moving_mass and p.body in self.index:
                 self.points.append(_Point(self.index[p.body], p.at - refs[p.body], a.moving_mass, 0.0,
                                           np.asarray(p.direction, dtype=float)))
-        self.hinges = []
+        self.hinges, self.hinge_names = [], []
         for h in mech.hinges:
             if h.name not in model.hinge_stiffness:
                 continue
@@ -122,6 +122,7 @@ class NonlinearPRB:
                 else:
                     ends.append((None, np.asarray(h.at, dtype=float)))
             self.hinges.append((ends, model.hinge_stiffness[h.name], float(h.damping)))
+            self.hinge_names.append(h.name)
         self.ports = {}
         for p in mech.ports:
             i = self.index.get(p.body)
@@ -435,6 +436,12 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
         (:func:`mobility`: refused before any integration), and an integration that runs out of
         ``max_evaluations`` (its step size collapsed) or fails.
     """
+    return _simulate(model, excitations, t, channels, (rtol, atol), max_evaluations)[0]
+
+
+def _simulate(model, excitations, t, channels, tolerance, max_evaluations) -> tuple[TimeResponse, dict[str, float]]:
+    """:func:`simulate_nonlinear`'s response and the peak |relative rotation| of each hinge over it, rad."""
+    rtol, atol = tolerance
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or len(t) < 1 or t[0] < 0 or np.any(np.diff(t) <= 0):
         raise InputError("t: the output times must increase strictly from >= 0", parameter="t")
@@ -464,7 +471,17 @@ def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None,
                f"max constraint violation {violation:.2e} m",
         assumptions=(*model.assumptions[1:], "large rotations: exact revolute joints, torsional springs on the "
                      "relative rotation", *(f"excitation: {e.describe()}" for e in excitations)),
-    )
+    ), _peak_rotations(system, states)
+
+
+def _peak_rotations(system: NonlinearPRB, states: np.ndarray) -> dict[str, float]:
+    """Largest |relative rotation| of each hinge over the states (2 n, len(t)), rad."""
+    if not system.hinges:
+        return {}
+    nb = len(system.names)
+    phi = np.vstack([states[:system.n].reshape(nb, 3, -1)[:, 2, :], np.zeros((1, states.shape[1]))])
+    theta = phi[system.h_body[:, 1]] - phi[system.h_body[:, 0]]
+    return {name: float(np.abs(row).max()) for name, row in zip(system.hinge_names, theta, strict=True)}
 
 
 def _break_times(drives) -> list[float]:

@@ -49,9 +49,10 @@ class PortSimulation:
     warnings : tuple of str
         Output times too sparse for the first mode or a harmonic force; a hinge model that does not apply; a
         hinge stress above the allowable or the yield strength; redundant joints in the large-rotation model.
-    hinge_stresses : dict of str to float
-        Peak stress of each hinge over the linear response, Pa (:func:`peak_hinge_stresses`); empty for a model
-        without hinge profiles or a yield strength.
+    hinge_stresses : dict of str to dict of str to float
+        By response (``"linear"``, ``"nonlinear"``), the peak stress of each hinge over it, Pa
+        (:func:`peak_hinge_stresses`; the large-rotation one from each hinge's peak rotation times its static
+        stress per unit rotation); empty for a model without hinge profiles or a yield strength.
     stress_limits : dict of str to float
         ``yield`` strength and ``allowable`` stress (yield / ``safety_factor``), Pa, and ``safety_factor``;
         empty without a yield strength.
@@ -63,7 +64,7 @@ class PortSimulation:
     samples: int
     results: dict[str, Any] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
-    hinge_stresses: dict[str, float] = field(default_factory=dict)
+    hinge_stresses: dict[str, dict[str, float]] = field(default_factory=dict)
     stress_limits: dict[str, float] = field(default_factory=dict)
 
     def summary(self) -> list[dict]:
@@ -110,7 +111,7 @@ class PortSimulation:
         dict
             ``mechanism``, ``hinge_model``, ``duration`` (s), ``samples``, ``excitations`` (descriptions with
             units), ``methods`` (model -> how it was computed), ``channels`` (:meth:`summary`), ``warnings``,
-            ``hinge_stresses`` (peak over the linear response per hinge, Pa), ``stress_limits`` (``yield``,
+            ``hinge_stresses`` (per response, the peak per hinge, Pa), ``stress_limits`` (``yield``,
             ``allowable`` Pa, ``safety_factor``), and ``nonlinear_vs_linear`` after a nonlinear run.
         """
         model = self.model
@@ -118,7 +119,7 @@ class PortSimulation:
                 "samples": self.samples,
                 "excitations": [e.describe(model.port_units[e.port]) for e in self.excitations],
                 "methods": {k: r.method for k, r in self.results.items()}, "channels": self.summary(),
-                "warnings": list(self.warnings), "hinge_stresses": dict(self.hinge_stresses),
+                "warnings": list(self.warnings), "hinge_stresses": {k: dict(v) for k, v in self.hinge_stresses.items()},
                 "stress_limits": dict(self.stress_limits)}
         if "nonlinear" in self.results:
             data["nonlinear_vs_linear"] = self.nonlinear_vs_linear()
@@ -268,13 +269,11 @@ def peak_hinge_stresses(model, excitations, linear) -> dict[str, float]:
         Peak stress by hinge, Pa; empty when no hinge has a profile and a yield strength, or the stiffness
         leaves a motion free.
     """
-    from .static import static
     from .strength import hinge_stress
 
     ports = list(dict.fromkeys(e.port for e in excitations))
-    try:
-        units = [static(model, input_port=p, force=1.0) for p in ports]
-    except InputError:  # a free motion: no static stresses
+    units = _unit_loads(model, ports)
+    if not units:
         return {}
     G = np.array([[u.details["displacements"][r] for u in units] for r in ports])
     f = np.linalg.lstsq(G, np.array([linear.displacement[p] for p in ports]), rcond=1e-12)[0]
@@ -287,32 +286,60 @@ def peak_hinge_stresses(model, excitations, linear) -> dict[str, float]:
     return peaks
 
 
-def _stress_warnings(stresses: dict[str, float], limits: dict[str, float]) -> list[str]:
-    """A warning for the hinges above the allowable stress, and one for those above the yield strength."""
-    if not limits:
+def _unit_loads(model, ports: list[str]) -> list:
+    """The static result of a unit load at each port (:func:`flexdyn.prb.static`); empty for a free motion."""
+    from .static import static
+
+    try:
+        return [static(model, input_port=p, force=1.0) for p in ports]
+    except InputError:  # a free motion: no static stresses
         return []
+
+
+def _rotation_stresses(model, excitations, rotations: dict[str, float]) -> dict[str, float]:
+    """Peak stress of each hinge from its peak large-rotation ``rotations``, rad: the static stress per unit
+    rotation under a unit load at the first excited port (with its shear and axial share), Pa."""
+    units = _unit_loads(model, [excitations[0].port]) if excitations else []
+    if not units:
+        return {}
+    unit, out = units[0], {}
+    for h, sigma in unit.hinge_stresses.items():
+        theta = abs(unit.hinge_rotations[h])
+        if h in rotations and theta > 0:
+            out[h] = float(rotations[h] * sigma / theta)
+    return out
+
+
+def _stress_warnings(stresses: dict[str, dict[str, float]], limits: dict[str, float]) -> list[str]:
+    """A warning for the hinges above the allowable stress, and one for those above the yield strength (the
+    larger of the responses' peaks)."""
+    if not limits or not stresses:
+        return []
+    peak = {h: max(s[h] for s in stresses.values() if h in s) for h in {h for s in stresses.values() for h in s}}
+    peak = dict(sorted(peak.items()))
+
     def listed(level):
-        return ", ".join(f"'{h}' {s / 1e6:.4g} MPa" for h, s in stresses.items() if s > level)
+        return ", ".join(f"'{h}' {s / 1e6:.4g} MPa" for h, s in peak.items() if s > level)
 
     warnings = []
-    if any(s > limits["allowable"] for s in stresses.values()):
+    if any(s > limits["allowable"] for s in peak.values()):
         warnings.append(f"peak hinge stress above the allowable {limits['allowable'] / 1e6:.4g} MPa (yield "
                         f"{limits['yield'] / 1e6:.4g} MPa / safety factor {limits['safety_factor']:g}): "
                         f"{listed(limits['allowable'])}")
-    if any(s > limits["yield"] for s in stresses.values()):
+    if any(s > limits["yield"] for s in peak.values()):
         warnings.append(f"peak hinge stress above the yield strength {limits['yield'] / 1e6:.4g} MPa: "
                         f"{listed(limits['yield'])}; the response leaves the elastic range: the linear model "
                         "no longer applies")
     return warnings
 
 
-def _stresses(model, excitations, linear, safety_factor: float):
-    """Peak hinge stresses of the linear response, the stress limits, and their warnings."""
-    yield_strength = model.mechanism.material.yield_strength if model.mechanism.material else None
-    stresses = peak_hinge_stresses(model, excitations, linear) if yield_strength else {}
-    limits = ({"yield": float(yield_strength), "allowable": float(yield_strength) / safety_factor,
-               "safety_factor": float(safety_factor)} if yield_strength else {})
-    return stresses, limits, _stress_warnings(stresses, limits)
+def _limits(model, safety_factor: float) -> dict[str, float]:
+    """``yield``, ``allowable`` (Pa) and ``safety_factor``; empty without a yield strength."""
+    material = model.mechanism.material
+    if material is None or not material.yield_strength:
+        return {}
+    return {"yield": float(material.yield_strength), "allowable": float(material.yield_strength) / safety_factor,
+            "safety_factor": float(safety_factor)}
 
 
 def simulate_ports(model, excitations, duration: float | None = None, samples: int = 4001, *,
@@ -366,7 +393,7 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     >>> round(run.duration, 4), round(run.summary()[0]["max_abs_displacement"] * 1e3, 4)   # s, mm
     (0.2436, 0.4355)
     """
-    from .nonlinear import simulate_nonlinear
+    from .nonlinear import _simulate
     from .response import response
 
     names = {**_PYTHON_NAMES, **(names or {})}
@@ -385,13 +412,17 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     except MemoryError:
         raise InputError(f"{_named(names['samples'], samples)}: not enough memory for {samples} output times of a "
                          f"{model.dof}-DOF model; use fewer samples", parameter="samples") from None
-    stresses, limits, stress_warnings = _stresses(model, excitations, results["linear"], safety_factor)
+    limits = _limits(model, safety_factor)
+    stresses = {"linear": peak_hinge_stresses(model, excitations, results["linear"])} if limits else {}
     if nonlinear:
         progress("large-rotation response")
-        results["nonlinear"] = simulate_nonlinear(model, list(excitations), t)
+        results["nonlinear"], rotations = _simulate(model, list(excitations), t, None, (1e-10, 1e-14), None)
         warnings += _redundancy_warning(model)
-    return PortSimulation(model, excitations, total, samples, results, (*warnings, *stress_warnings), stresses,
-                          limits)
+        if limits:
+            stresses["nonlinear"] = _rotation_stresses(model, excitations, rotations)
+    stresses = {k: v for k, v in stresses.items() if v}
+    return PortSimulation(model, excitations, total, samples, results,
+                          (*warnings, *_stress_warnings(stresses, limits)), stresses, limits)
 
 
 def _redundancy_warning(model) -> list[str]:
