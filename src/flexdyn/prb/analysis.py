@@ -23,7 +23,7 @@ from .equivalent import equivalent
 from .modal import modal
 from .static import static
 
-__all__ = ["WARN_ABOVE", "PRBAnalysis", "analyze", "model_warnings"]
+__all__ = ["OUT_OF_PLANE_BELOW", "WARN_ABOVE", "PRBAnalysis", "analyze", "model_warnings"]
 
 #: Effective mass at a port: its SI unit by the port's kind.
 _EFFECTIVE_UNITS = {"m": "kg", "rad": "kg m^2"}
@@ -151,7 +151,13 @@ def model_warnings(model, modes, names: dict[str, str] | None = None) -> tuple[s
     against flexdyn's fit to its plane-stress FE (:mod:`flexdyn.hinges.fitted`; inside the fit's range), which
     finds stubby necks (t/R near 1, short leaves) where beam theory is too stiff; (2) the first frequency
     against the PRB with each hinge's full compliance (hinge model "compliance"), which finds mechanisms where
-    the hinges' axial and shear compliance matter (a stiff actuator or spring in series with the hinges).
+    the hinges' axial and shear compliance matter (a stiff actuator or spring in series with the hinges). And,
+    for every hinge model, (3) a plate not much thicker than a neck (b < 2 t), where the first mode may be one
+    the planar models do not have: a neck's out-of-plane bending stiffness is ``b^2 int h^-3 / int h^-1`` times
+    its in-plane one (Euler-Bernoulli both ways: ``(b/t)^2`` for a leaf, less for a notch, whose thick parts
+    stiffen the out-of-plane bending less), so a body swinging on it out of the plane has about the square root
+    of that times its in-plane frequency (a new user's circular notch at b/t = 0.59: 0.43 estimated, 0.36 by
+    the 3D FE, 20.3 Hz out of the plane under 55.6 Hz in it).
 
     Parameters
     ----------
@@ -167,8 +173,9 @@ def model_warnings(model, modes, names: dict[str, str] | None = None) -> tuple[s
     tuple of str
         The warnings, empty when none applies (and for other hinge models than "prb").
     """
+    out_of_plane = _out_of_plane(model.mechanism)
     if model.hinge_model != "prb" or model.fe_hinges:
-        return ()
+        return out_of_plane
     flag = (names or {}).get("hinge_model", "hinge_model")
     mech = model.mechanism
     necks: dict[str, list[str]] = {}  # one warning per distinct finding, naming every hinge it concerns
@@ -179,7 +186,35 @@ def model_warnings(model, modes, names: dict[str, str] | None = None) -> tuple[s
                 necks.setdefault(text, []).append(f"'{hinge.name}'")
     found = [f"hinge{'s' if len(names_) > 1 else ''} {', '.join(names_)}: {text}" for text, names_ in necks.items()]
     found.append(_series_compliance(mech, modes, flag))
-    return tuple(w for w in found if w)
+    return (*out_of_plane, *(w for w in found if w))
+
+
+#: Below this plate thickness / neck thickness a warning says the first mode may be out of the plane.
+OUT_OF_PLANE_BELOW = 2.0
+
+
+def _out_of_plane(mech) -> tuple[str, ...]:
+    """A warning naming the hinges whose neck is more than half the plate thickness (b / t < 2), if any."""
+    if mech.lumped is not None:
+        return ()
+    thin = {h.name: h.profile for h in mech.hinges
+            if h.profile is not None and mech.thickness < OUT_OF_PLANE_BELOW * float(h.profile.t)}
+    if not thin:
+        return ()
+    from ..hinges.quadrature import moments
+
+    ratios = {}
+    for name, profile in thin.items():
+        m = moments(profile)  # the beam integrals of 1/h^3 and 1/h over the notch
+        ratios[name] = float(mech.thickness**2 * m["h3_0"] / m["h1_0"])
+    name = min(ratios, key=ratios.get)
+    listed = ", ".join(f"'{n}'" for n in thin)
+    return (f"hinge{'s' if len(thin) > 1 else ''} {listed}: the plate ({mech.thickness * 1e3:.4g} mm) is less than "
+            f"twice as thick as the neck (b/t = {mech.thickness / float(thin[name].t):.2g} at '{name}'), which "
+            f"bends out of the plane with {ratios[name]:.2g} times its in-plane stiffness: a body swinging on it out "
+            f"of the plane has about {ratios[name] ** 0.5:.2g} times its in-plane frequency, so the first mode may "
+            "be out of the plane, which this planar model does not have (`flexdyn fem FILE --idealization 3d` has "
+            "those modes)",)
 
 
 def _stiff_neck(hinge, used: float, mech, flag: str) -> str | None:
