@@ -458,7 +458,11 @@ def _assumptions(mech, fmesh: FEMesh, idealization: str, intorder: int, springs,
     )
     if springs:
         assumptions += ("actuators: a spring to ground along the port direction at the port's node; actuator "
-                        "damping is not in the FE matrices",)
+                        "damping is not in the FE matrices",
+                        "a spring at one node is a point load on the elastic body, whose local compliance grows "
+                        "slowly without bound as the mesh is refined: the frequencies of a mode the actuator "
+                        "stiffens converge slowly (a new user's amplifier: -0.2 % per halving of the body size), "
+                        "so compare two mesh sizes before trusting their last digits",)
     if directions:
         assumptions += ("actuators' moving mass: a stack's effective axial mass, moving along the actuator's axis "
                         "only (m d d^T at the port's node, as in the PRB model)",)
