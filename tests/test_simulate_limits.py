@@ -19,6 +19,7 @@ from flexdyn.prb.simulation import simulate_ports
 MECHANISMS = Path(__file__).parent / "mechanisms"
 LOCKED = MECHANISMS / "double-parallelogram-locked.toml"   # a stage guided by a parallelogram below and one above
 THREE = MECHANISMS / "parallelogram-three-links.toml"      # a parallelogram with a third parallel link
+ARM = MECHANISMS / "double-parallelogram-arm.toml"      # the same with an arm hinged to the stage
 SINGLE = MECHANISMS / "leaf-parallelogram.toml"            # four leaves l 4 mm, t 0.5 mm, b 6 mm; links 36 mm
 
 
@@ -53,6 +54,18 @@ def test_the_stage_guided_from_both_sides_locks_and_is_refused_before_integratin
     assert err.value.parameter == "model"
 
 
+def test_a_locked_part_driven_by_a_free_one_is_refused_too():
+    # The arm turns on its own hinge (a compatible motion), the stage cannot: the arm's inertia drives the stage
+    # at second order, so the integration stalled (50 000 evaluations in 0.4 ms of 10 ms before the check).
+    links = mobility(NonlinearPRB(_model(ARM)))
+    assert (links.redundant, links.first_order, links.locked, links.binds) == (2, 2, False, True)
+    assert links.lock_measure < 1e-9      # the arm's rotation alone: second-order compatible to round-off
+    with pytest.raises(fd.InputError, match=r"some of its 2 first-order motions break a joint") as err:
+        simulate_nonlinear(_model(ARM), [prb.Excitation("step", "tip", 1.0)], np.linspace(0, 0.01, 11),
+                           max_evaluations=1)
+    assert err.value.parameter == "model"
+
+
 def test_the_command_refuses_the_locked_stage_in_one_line_with_exit_2(capsys):
     assert main(["simulate", str(LOCKED), "--excite", "step:edge:12 N", "--duration", "0.05 s",
                  "--nonlinear"]) == 2
@@ -64,7 +77,7 @@ def test_the_command_refuses_the_locked_stage_in_one_line_with_exit_2(capsys):
 def test_a_third_parallel_link_is_redundant_but_moves_with_a_warning():
     model = _model(THREE)
     links = mobility(NonlinearPRB(model))
-    assert (links.redundant, links.locked) == (1, False)
+    assert (links.redundant, links.locked, links.binds) == (1, False, False)
     assert _projected_travel(THREE, 1e-3) == pytest.approx(1.0, abs=0.01)
     # 0.1 N: rotations ~1e-3 rad, so the large-rotation response is the linear one to ~0.1 % (second order);
     # 1 % leaves room for the integrator and is far below a locked response (100 %).

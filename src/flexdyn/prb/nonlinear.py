@@ -320,6 +320,10 @@ class Mobility:
     lock_measure : float
         The smallest second-order residual of a unit first-order motion over the largest second-order term
         (0: some motion is compatible at second order).
+    binding : float
+        The largest second-order residual form of a unit first-order motion over the largest second-order term
+        (0: every first-order motion is compatible, as with a third parallel link; above ``1e-6`` some motion
+        breaks a redundant joint at second order although others may move).
     """
 
     constraints: int
@@ -327,6 +331,12 @@ class Mobility:
     first_order: int
     locked: bool
     lock_measure: float
+    binding: float = 0.0
+
+    @property
+    def binds(self) -> bool:
+        """True when some first-order motion breaks a redundant joint at second order."""
+        return self.binding > _LOCK_TOLERANCE
 
     def message(self, name: str) -> str:
         """One line: why the large-rotation rigid-link model of mechanism ``name`` cannot move."""
@@ -337,6 +347,15 @@ class Mobility:
                 "stretching, which the large-rotation PRB lacks: use the linear response (small motion; the "
                 "compliance hinge model includes the stretching)")
 
+    def binding_message(self, name: str) -> str:
+        """One line: part of the links of mechanism ``name`` lock at finite rotation, which the rest drive."""
+        return (f"mechanism '{name}' is over-constrained for the large-rotation rigid-link PRB: {self.redundant} of "
+                f"its joints' {self.constraints} constraints are redundant and some of its {self.first_order} "
+                "first-order motions break a joint at second order (part of the linkage is guided from two sides "
+                "on arcs that curve opposite ways), so the model binds there and the motions that remain drive "
+                "it, which stalls the integration; the real part moves by its hinges' stretching: use the linear "
+                "response (the compliance hinge model includes the stretching)")
+
 
 def mobility(system: NonlinearPRB) -> Mobility:
     """The redundant constraints of ``system`` and whether its links lock at finite rotation.
@@ -345,7 +364,8 @@ def mobility(system: NonlinearPRB) -> Mobility:
     (:meth:`NonlinearPRB.constraints`), solvable only when ``gamma(v)`` has no part on the redundant directions
     ``P`` (the left null space of ``Phi_q``). ``gamma`` is linear in the squares of the bodies' rotation rates,
     so ``P^T gamma(N a)`` is a set of quadratic forms in the first-order coordinates ``a``; the links lock when
-    none but ``a = 0`` (or a motion without rotation) zeroes them all.
+    none but ``a = 0`` (or a motion without rotation) zeroes them all, and part of them binds when some ``a``
+    does not (:attr:`Mobility.binds`: an arm free to turn on a locked stage).
 
     Parameters
     ----------
@@ -378,23 +398,30 @@ def mobility(system: NonlinearPRB) -> Mobility:
     G = np.column_stack([system.constraints(zero, e)[2] for e in rates])  # gamma per unit squared rate
     C, R = U[:, rank:].T @ G, N[2::3]
     scale = np.linalg.norm(G, 2) * np.linalg.norm(R, 2) ** 2
-    measure = _smallest_residual(C, R) / scale if scale > 0 else 0.0
-    return Mobility(J.shape[0], redundant, N.shape[1], bool(measure > _LOCK_TOLERANCE), float(measure))
+    if not scale > 0:  # no first-order motion turns a body
+        return Mobility(J.shape[0], redundant, N.shape[1], False, 0.0)
+    binding = float(max(np.linalg.norm(R.T @ (c[:, None] * R), 2) for c in C) / scale)
+    measure = _smallest_residual(C, R) / scale if binding > _LOCK_TOLERANCE else 0.0
+    return Mobility(J.shape[0], redundant, N.shape[1], bool(measure > _LOCK_TOLERANCE), float(measure), binding)
 
 
 def _smallest_residual(C: np.ndarray, R: np.ndarray) -> float:
-    """min over unit ``a`` of ``|C (R a)^2|``: exact for one first-order motion, else a multi-start search."""
-    def residual(a):
-        a = a / np.linalg.norm(a)
-        return float(np.linalg.norm(C @ (R @ a) ** 2))
-
+    """min over unit ``a`` of ``|C (R a)^2|``: exact for one first-order motion, else least squares from several
+    starts on ``[C (R a)^2, |a|^2 - 1]`` (Gauss-Newton drives a compatible motion's residual to round-off)."""
     d = R.shape[1]
     if d == 1:
-        return residual(np.ones(1))
-    from scipy.optimize import minimize  # only for a redundant linkage with several motions
+        return float(np.linalg.norm(C @ R[:, 0] ** 2))
+    from scipy.optimize import least_squares  # only for a redundant linkage with several first-order motions
 
-    starts = [*np.eye(d), *np.random.default_rng(0).standard_normal((4, d))]
-    return min(float(minimize(lambda a: residual(a) ** 2, a0, method="BFGS").fun) ** 0.5 for a0 in starts)
+    def residuals(a):
+        return np.append(C @ (R @ a) ** 2, a @ a - 1.0)
+
+    starts = [*np.eye(d), *np.random.default_rng(0).standard_normal((d, d))]
+    best = np.inf
+    for a0 in starts:
+        a = least_squares(residuals, a0 / np.linalg.norm(a0), xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+        best = min(best, float(np.linalg.norm(C @ (R @ (a / np.linalg.norm(a))) ** 2)))
+    return best
 
 
 def simulate_nonlinear(model, excitations, t, channels: list[str] | None = None, rtol: float = 1e-10,
@@ -446,10 +473,8 @@ def _simulate(model, excitations, t, channels, tolerance, max_evaluations) -> tu
     if t.ndim != 1 or len(t) < 1 or t[0] < 0 or np.any(np.diff(t) <= 0):
         raise InputError("t: the output times must increase strictly from >= 0", parameter="t")
     system = NonlinearPRB(model)
-    links = mobility(system)
-    if links.locked:
-        raise InputError(links.message(model.mechanism.name), parameter="model")
     excitations = list(excitations)
+    _check_mobility(system)
     channels = list(model.ports) if channels is None else channels
     for c in channels:
         model.port(c, parameter="channels")
@@ -482,6 +507,16 @@ def _peak_rotations(system: NonlinearPRB, states: np.ndarray) -> dict[str, float
     phi = np.vstack([states[:system.n].reshape(nb, 3, -1)[:, 2, :], np.zeros((1, states.shape[1]))])
     theta = phi[system.h_body[:, 1]] - phi[system.h_body[:, 0]]
     return {name: float(np.abs(row).max()) for name, row in zip(system.hinge_names, theta, strict=True)}
+
+
+def _check_mobility(system: NonlinearPRB) -> None:
+    """Refuse, before integrating, links that lock at finite rotation, or of which a part locks (the motions
+    that remain drive it, and the integrator's step collapses)."""
+    links = mobility(system)
+    if links.locked:
+        raise InputError(links.message(system.model.mechanism.name), parameter="model")
+    if links.binds:
+        raise InputError(links.binding_message(system.model.mechanism.name), parameter="model")
 
 
 def _break_times(drives) -> list[float]:
