@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import warnings
 from collections.abc import Collection
 from typing import Any
 
@@ -25,7 +26,7 @@ from rich.console import Console
 from ..errors import InputError
 
 __all__ = ["FLAGS", "SET_HELP", "console", "flag_of", "load_mechanism", "name_the_file", "parse_set", "print_json",
-           "set_option", "user_message"]
+           "set_option", "show_warning", "user_message"]
 
 # Piped or captured output has no terminal width; 120 columns keeps the wide tables (errata, comparisons) readable.
 console = Console(highlight=False, markup=False, width=None if sys.stdout.isatty() or "COLUMNS" in os.environ else 120)
@@ -43,6 +44,14 @@ FLAGS: dict[str, dict[str, str]] = {
 
 #: The description files the running command has loaded (reset by ``flexdyn.cli.main`` for every command).
 loaded: list[str] = []
+
+#: The warnings in flexdyn's own words the running command has printed (reset by ``flexdyn.cli.main``).
+warned: set[str] = set()
+
+#: The Python warnings shown as one ``warning: ...`` line: flexdyn's statements about the user's model.
+OWN_WARNINGS = ("FitRangeWarning",)
+
+_PYTHON_SHOWWARNING = warnings.showwarning
 
 
 #: The help of ``--set``, the same on every command (``\\[`` : rich would take ``[parameters]`` for markup).
@@ -93,6 +102,33 @@ def load_mechanism(file: str, hinge_model: str | None = None, overrides: Collect
     parsed = parse_set(overrides)
     given = {"overrides": parsed, "override_option": "--set"} if parsed else {}
     return load(file, hinge_model=hinge_model, hinge_model_option="--hinge-model", **given)
+
+
+def show_warning(message, category, filename, lineno, file=None, line=None, *, fallback=None) -> None:
+    """Show a Python warning the command line's way (for ``warnings.showwarning``).
+
+    flexdyn's own warnings about the model (:data:`OWN_WARNINGS`, e.g. a fitted hinge model outside its range)
+    print as one ``warning: ...`` line on standard error, once per command however many times the model is
+    evaluated, without Python's source line; any other warning goes to ``fallback`` (Python's default display).
+
+    >>> import sys
+    >>> from flexdyn.hinges.fitted import FitRangeWarning
+    >>> warned.clear()
+    >>> for _ in range(2):
+    ...     show_warning(FitRangeWarning("warning: fit-3d (leaf): b/t = 64 outside 1-32"), FitRangeWarning,
+    ...                  "assembly.py", 377, file=sys.stdout)
+    warning: fit-3d (leaf): b/t = 64 outside 1-32
+    >>> warned.clear()
+    """
+    if category.__name__ not in OWN_WARNINGS or not category.__module__.startswith("flexdyn."):
+        (fallback or _PYTHON_SHOWWARNING)(message, category, filename, lineno, file, line)
+        return
+    text = str(message)
+    text = text if text.startswith("warning: ") else f"warning: {text}"
+    if text in warned:
+        return
+    warned.add(text)
+    print(text, file=sys.stderr if file is None else file)
 
 
 def name_the_file(message: str) -> str:
