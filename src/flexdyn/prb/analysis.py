@@ -218,7 +218,8 @@ def _out_of_plane(mech) -> tuple[str, ...]:
 
 
 def _stiff_neck(hinge, used: float, mech, flag: str) -> str | None:
-    """How far the PRB's stiffness of ``hinge`` is off flexdyn's plane-stress FE fit, when above 5 %."""
+    """How far the PRB's stiffness of ``hinge`` is off flexdyn's plane-stress FE fit, when above 5 %; fit-3d is
+    recommended only where it is inside its fitted range (else fe-3d alone)."""
     from ..hinges.fitted import fit_stiffness, fitted_types, range_notes
 
     p, material = hinge.profile, mech.material
@@ -230,9 +231,11 @@ def _stiff_neck(hinge, used: float, mech, flag: str) -> str | None:
     off = used / fe - 1 if fe > 0 else 0.0
     if not abs(off) > WARN_ABOVE:
         return None
+    outside = range_notes(p, material.nu, "3d", mech.thickness)  # b/t or a ratio beyond the fit-3d range
+    advice = (f"{flag} fe-3d follows the FE (fit-3d is extrapolated at this b/t and shape)" if outside else
+              f"the hinge model fit-3d or {flag} fe-3d follows the FE")
     return (f"the {hinge.model} stiffness {used:.4g} N m/rad is {off:+.0%} off flexdyn's plane-stress FE of the "
-            f"neck ({fe:.4g} N m/rad, fit-plane-stress), and the PRB with it; the hinge model fit-3d or {flag} "
-            f"fe-3d follows the FE")
+            f"neck ({fe:.4g} N m/rad, fit-plane-stress), and the PRB with it; {advice}")
 
 
 def _series_compliance(mech, modes, flag: str) -> str | None:
