@@ -6,12 +6,15 @@ Each option is declared once here, as :func:`flexdyn.cli._common.set_option` is,
 
 from __future__ import annotations
 
+import contextlib
+import logging
+
 import typer
 
 from ..errors import InputError
 
 __all__ = ["check_chunk", "chunk_option", "force_option", "hinge_model_option", "outputs_option", "progress_bar",
-           "safety_factor_option", "scheduler_option", "workers_option"]
+           "quiet_interrupt", "safety_factor_option", "scheduler_option", "workers_option"]
 
 OUTPUTS = "f1..f6, amplification, stroke, stroke_angle, max_stress, K_eq, J_eq"
 
@@ -43,12 +46,13 @@ def force_option():
 def scheduler_option():
     """``--scheduler tcp://HOST:8786``: a running dask scheduler instead of a local cluster."""
     return typer.Option(None, "--scheduler", help="A running dask scheduler, tcp://HOST:8786 (default: a local "
-                        "cluster, one worker process per core).")
+                        "cluster, one worker process per core, or this process for a run under about 2 s).")
 
 
 def workers_option():
     """``--workers N``: local worker processes."""
-    return typer.Option(None, "--workers", help="Local worker processes (default: one per core).")
+    return typer.Option(None, "--workers", help="Local worker processes (default: one per core; given, a local "
+                        "cluster even for a small run).")
 
 
 def chunk_option():
@@ -66,6 +70,17 @@ def check_chunk(chunk: int | None) -> None:
     """
     if chunk is not None and chunk < 1:
         raise InputError(f"--chunk {chunk}: must be >= 1", parameter="chunk")
+
+
+@contextlib.contextmanager
+def quiet_interrupt():
+    """On Ctrl-C, hold back every log record from then on (dask's scheduler and comms log the cancelled run at
+    ERROR while the process exits with status 130): the terminal shows only flexdyn's own line."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        logging.disable(logging.CRITICAL)
+        raise
 
 
 class progress_bar:

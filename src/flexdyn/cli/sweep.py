@@ -20,6 +20,7 @@ from ._design import (
     hinge_model_option,
     outputs_option,
     progress_bar,
+    quiet_interrupt,
     safety_factor_option,
     scheduler_option,
     workers_option,
@@ -46,6 +47,7 @@ def _print(result) -> None:
     console.print(f"{data['source']}: {data['designs']} designs ({data['design']}, {data['analysis']}), "
                   f"{data['failed']} invalid; {data['computed']} computed, {data['reused']} from an earlier run, "
                   f"{data['wall_time']:.3g} s")
+    console.print(f"executed {data['executed']}")
     table = Table(show_edge=False)
     columns = [*result.parameters, *result.outputs]
     for name in columns:
@@ -91,7 +93,7 @@ def sweep(
     check_chunk(chunk)
     options = _options(safety_factor, force, elements_across_neck, analysis)
     loaded.append(str(resolve(file)))
-    with progress_bar(not json_output and sys.stderr.isatty()) as update:
+    with quiet_interrupt(), progress_bar(not json_output and sys.stderr.isatty()) as update:
         result = run(file, vary, design=design, samples=samples, seed=seed, analysis=analysis, outputs=outputs,
                      fixed=parse_set(set_), options=options, hinge_model=hinge_model, out=out,
                      scheduler=scheduler, workers=workers, chunk=chunk, progress=update)

@@ -20,6 +20,7 @@ from ._design import (
     hinge_model_option,
     outputs_option,
     progress_bar,
+    quiet_interrupt,
     safety_factor_option,
     scheduler_option,
     workers_option,
@@ -34,8 +35,9 @@ def _print(result) -> None:
     from ..design.plots import display_unit
 
     data = result.to_dict()
-    console.print(f"{data['source']}: {data['samples']} Monte-Carlo designs ({data['analysis']}), {data['failed']} "
-                  f"invalid; {data['wall_time']:.3g} s")
+    console.print(f"{data['source']}: {_designs(data)}; {data['failed']} of the Monte-Carlo designs invalid; "
+                  f"{data['wall_time']:.3g} s")
+    console.print(f"executed {data['executed']}")
     if data["first_error"]:
         console.print(f"the first invalid design: {escape(data['first_error'])}")
     table = Table(title="Outputs", show_edge=False)
@@ -72,13 +74,23 @@ def _print(result) -> None:
         console.print(f"wrote {len(data['files'])} files to {Path(data['files'][0]).parent}")
 
 
+def _designs(data: dict) -> str:
+    """Every design the study ran, by purpose, and how to leave the Sobol' ones out."""
+    counts, d = data["designs"], len(data["parameters"])
+    sobol = (f"{counts['sobol']} Sobol' ({data['sobol_samples']} base samples x (D + 2) = {d + 2}, for the "
+             "first-order and total indices; --sobol-samples 0 leaves them out)" if counts["sobol"] else
+             "no Sobol' designs (--sobol-samples 0)")
+    return (f"{counts['total']} designs ({data['analysis']}): 1 nominal, {counts['differences']} central differences, "
+            f"{counts['monte_carlo']} Monte-Carlo, {sobol}")
+
+
 def tolerance(
     file: str = typer.Argument(..., help="Mechanism description (TOML path) or a shipped example name."),
     tol: list[str] = typer.Option(..., "--tol", help="NAME=STD (normal, e.g. 't=10 um') or "
                                   "NAME=uniform(+-HALF); repeat for more."),
     samples: int = typer.Option(1000, "--samples", help="Monte-Carlo designs."),
-    sobol_samples: int = typer.Option(256, "--sobol-samples", help="SALib base samples, a power of 2 (0: none); "
-                                      "N (D + 2) designs."),
+    sobol_samples: int = typer.Option(256, "--sobol-samples", help="SALib base samples, a power of 2; N (D + 2) "
+                                      "designs besides the Monte-Carlo ones (0: no Sobol' indices, none of them)."),
     step: float = typer.Option(0.1, "--step", help="Central-difference step, a fraction of the std."),
     seed: int = typer.Option(0, "--seed", help="Seed of the samples."),
     analysis: str = typer.Option("prb", "--analysis", help="prb or fem (plane stress)."),
@@ -100,7 +112,7 @@ def tolerance(
 
     check_chunk(chunk)
     loaded.append(str(resolve(file)))
-    with progress_bar(not json_output and sys.stderr.isatty()) as update:
+    with quiet_interrupt(), progress_bar(not json_output and sys.stderr.isatty()) as update:
         result = run(file, tol, samples=samples, outputs=outputs, analysis=analysis, sobol_samples=sobol_samples,
                      step=step, seed=seed, fixed=parse_set(set_),
                      options={"safety_factor": safety_factor, "force": force}, hinge_model=hinge_model, out=out,

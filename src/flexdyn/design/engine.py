@@ -12,6 +12,9 @@ profiler (10-15 % of a PRB design's CPU).
 
 :func:`cluster` is a local cluster by default (one single-threaded worker process per core, no dashboard) or a
 client of an existing scheduler (``tcp://HOST:8786``, started with ``dask scheduler`` and ``dask worker``).
+A run small enough that a local cluster would take longer to start than its designs take serially
+(:func:`in_process`) runs them in this process instead, through the same :func:`evaluate_chunk` the workers run
+(:func:`run_in_process`), so the outputs are the same bit for bit.
 """
 
 from __future__ import annotations
@@ -32,11 +35,22 @@ from .._version import __version__
 from ..errors import InputError
 from .outputs import evaluate
 
-__all__ = ["PointResult", "chunk_size", "cluster", "evaluate_chunk", "n_workers", "run_points", "study_key",
-           "template_of"]
+__all__ = ["IN_PROCESS_BUDGET", "PointResult", "chunk_size", "cluster", "estimated_serial_time", "evaluate_chunk",
+           "in_process", "n_workers", "run_in_process", "run_points", "study_key", "template_of"]
 
 #: Per-point work of a PRB design below which points are grouped into chunks (s, measured: ~15 ms each).
 _PRB_POINTS_PER_CHUNK = 64
+
+#: Serial cost of one design by analysis (s), an upper estimate: PRB 3.8 ms measured (bench/sweep.py --only
+#: profile, docs/design.md), FE about 0.4 s at 2 elements across the neck (bench/sweep.py --only fem) and more at
+#: the default 4.
+_SERIAL_SECONDS = {"prb": 4e-3, "fem": 1.0}
+
+#: Estimated serial time (s) up to which a run without an explicit cluster stays in this process. A local cluster
+#: costs its start (1.0 s on a quiet 2-core machine, 3.5 s on a loaded one: bench/sweep.py --only prb reports
+#: it), its workers' imports (about 1 s each, meanwhile) and its shutdown before it computes anything, and two
+#: workers can at best halve the rest: under 2 s of serial work it cannot finish first.
+IN_PROCESS_BUDGET = 2.0
 
 #: The environment of local worker processes: one BLAS/OpenMP thread each.
 _ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
@@ -165,6 +179,79 @@ def evaluate_chunk(template, fixed: Mapping[str, Any], names: Sequence[str], ind
     return results
 
 
+def estimated_serial_time(n_points: int, analysis: str) -> float:
+    """The serial time of ``n_points`` designs in one process, s: an upper estimate per design by analysis.
+
+    Parameters
+    ----------
+    n_points : int
+        Designs to run.
+    analysis : {"prb", "fem"}
+        The analysis.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> estimated_serial_time(3, "prb")
+    0.012
+    """
+    return n_points * _SERIAL_SECONDS.get(analysis, _SERIAL_SECONDS["fem"])
+
+
+def in_process(n_points: int, analysis: str) -> bool:
+    """Whether ``n_points`` designs are cheaper in this process than on a new local cluster: their estimated serial
+    time is at most :data:`IN_PROCESS_BUDGET`.
+
+    Parameters
+    ----------
+    n_points : int
+        Designs to run.
+    analysis : {"prb", "fem"}
+        The analysis.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> in_process(3, "prb"), in_process(10_000, "prb"), in_process(16, "fem")
+    (True, False, False)
+    """
+    return estimated_serial_time(n_points, analysis) <= IN_PROCESS_BUDGET
+
+
+def run_in_process(template, fixed: Mapping[str, Any], names: Sequence[str], points: Mapping[int, Sequence[float]],
+                   outputs: Sequence[str], analysis: str, options: Mapping[str, Any], *, chunk: int | None = None,
+                   on_results: Callable[[list[PointResult]], None] | None = None) -> list[PointResult]:
+    """Evaluate ``points`` in this process, chunk by chunk, through :func:`evaluate_chunk` (what a worker runs, so
+    the outputs equal a cluster's bit for bit), calling ``on_results`` after each chunk.
+
+    Parameters
+    ----------
+    template, fixed, names, points, outputs, analysis, options, chunk, on_results
+        As for :func:`run_points`.
+
+    Returns
+    -------
+    list of PointResult
+        In the order of ``points``.
+    """
+    indices = list(points)
+    size = chunk or chunk_size(len(indices), 1, analysis)
+    done: list[PointResult] = []
+    for part in (indices[k:k + size] for k in range(0, len(indices), size)):
+        results = evaluate_chunk(template, dict(fixed), list(names), part, [list(points[i]) for i in part],
+                                 list(outputs), analysis, dict(options))
+        done.extend(results)
+        if on_results is not None:
+            on_results(results)
+    return done
+
+
 def chunk_size(n_points: int, n_workers: int, analysis: str) -> int:
     """Points per task: FE points alone (seconds each); PRB points in chunks of at most 64 (~1 s of work), at
     least four chunks per worker so that the load balances and results stream.
@@ -202,8 +289,7 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
     ------
     distributed.Client
     """
-    import dask
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None and workers is not None:
         raise InputError("workers: a cluster of its own is given by scheduler; do not give workers too",
@@ -223,15 +309,57 @@ def cluster(scheduler: str | None = None, workers: int | None = None) -> Iterato
     # no dashboard; the scheduler's small HTTP server (health checks) on a free local port, not 8787 (which a
     # second cluster on the machine would find taken, and warn). No statistical profiler in the workers: its
     # thread samples the task's stack every 10 ms, 10-15 % of the CPU of a PRB design (measured: the worker
-    # process's CPU time against its task thread's); the config reaches the workers as they start.
-    with contextlib.ExitStack() as stack:
-        with dask.config.set({"distributed.worker.profile.enabled": False}):
-            local = stack.enter_context(LocalCluster(
-                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=logging.ERROR, env=_ONE_THREAD))
-        client = stack.enter_context(Client(local))
-        _warm_workers(client)
-        yield client
+    # process's CPU time against its task thread's); the config reaches the workers as they start, and so does
+    # the preload that has them ignore the terminal's Ctrl-C (this process stops them).
+    config = {"distributed.worker.profile.enabled": False, "distributed.worker.preload": [_IGNORE_SIGINT]}
+    local = _start_local(n, config)
+    try:
+        with Client(local) as client:
+            _warm_workers(client)
+            yield client
+    except BaseException:
+        _close_quietly(local)
+        raise
+    local.close()
+
+
+def _start_local(n: int, config: Mapping[str, Any]):
+    """A LocalCluster of ``n`` single-threaded worker processes; interrupted while it starts, the half-started
+    cluster is closed here, quietly (else dask's exit hook closes it and prints the traceback of its failure)."""
+    import dask
+    from distributed import LocalCluster
+    from distributed.deploy.spec import SpecCluster
+
+    before = set(SpecCluster._instances)
+    try:
+        with dask.config.set(config):
+            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=logging.ERROR,
+                                env=_ONE_THREAD)
+    except BaseException:
+        for started in set(SpecCluster._instances) - before:
+            _close_quietly(started)
+        raise
+
+
+#: A worker's preload (the text of a script): ignore SIGINT, which a terminal's Ctrl-C sends to every process of
+#: the group; a worker it killed would be restarted by its nanny and log errors while the cluster shuts down.
+_IGNORE_SIGINT = ("import signal, threading\n"
+                  "if threading.current_thread() is threading.main_thread():\n"
+                  "    signal.signal(signal.SIGINT, signal.SIG_IGN)\n")
+
+
+def _close_quietly(local) -> None:
+    """Close the local cluster after an interrupt or an error with every log record held back (dask logs the
+    cancelled tasks and the closing comms at ERROR), and without letting a failure of the close replace the
+    exception that stopped the run."""
+    previous = logging.root.manager.disable
+    logging.disable(logging.CRITICAL)
+    try:
+        with contextlib.suppress(Exception):
+            local.close(timeout=10)
+    finally:
+        logging.disable(previous)
 
 
 def _warm_workers(client) -> None:

@@ -1,7 +1,8 @@
 """What ``flexdyn sweep`` computes, callable from Python: the outputs of every design of a design space.
 
 :func:`sweep` makes the design points (:mod:`flexdyn.design.space`), runs them on dask.distributed
-(:mod:`flexdyn.design.engine`: a local cluster by default, or an existing scheduler) and returns a
+(:mod:`flexdyn.design.engine`: a local cluster by default, or an existing scheduler; a run of under
+about 2 s of serial work in this process, where a cluster would take longer to start) and returns a
 :class:`SweepResult`, one row per design with its parameters, its outputs and, for an invalid design, the reason
 (never an abort). With ``out`` the rows stream into partial results beside the folder as they finish, a rerun
 with the same arguments computes only the designs missing, and the folder is published complete at the end
@@ -74,6 +75,8 @@ class SweepResult:
         Wall time of the run, s.
     files : tuple of str
         The files written into ``out``.
+    executed : str
+        Where the designs ran and why (in this process for a small run, a local cluster, a scheduler).
     """
 
     source: str
@@ -89,6 +92,7 @@ class SweepResult:
     reused: int
     wall_time: float
     files: tuple[str, ...] = field(default=())
+    executed: str = ""
 
     @property
     def failed(self) -> int:
@@ -121,8 +125,8 @@ class SweepResult:
         return {"source": self.source, "analysis": self.analysis, "design": self.design,
                 "parameters": list(self.parameters), "outputs": list(self.outputs), "units": dict(self.units),
                 "designs": len(self.results), "failed": self.failed, "computed": self.computed,
-                "reused": self.reused, "wall_time": self.wall_time, "key": self.key, "version": __version__,
-                "files": list(self.files), "rows": self.rows()}
+                "reused": self.reused, "wall_time": self.wall_time, "executed": self.executed, "key": self.key,
+                "version": __version__, "files": list(self.files), "rows": self.rows()}
 
     def __repr__(self) -> str:
         return (f"<SweepResult of '{self.source}' ({self.analysis}, {self.design}): {len(self.results)} designs "
@@ -242,7 +246,9 @@ def sweep(source, vary: Sequence[str | Vary], *, design: str = "grid", samples: 
         Results folder: ``rows.parquet``, ``rows.csv``, ``sweep.json`` and the figures, published complete; the
         partial results beside it let a rerun resume.
     client : distributed.Client, optional
-        The cluster to use (else one is made: of ``scheduler``, or local with ``workers`` processes).
+        The cluster to use (else one is made: of ``scheduler``, or local with ``workers`` processes; with none of
+        the three, a run whose designs take under about 2 s serially, :func:`flexdyn.design.engine.in_process`,
+        runs in this process, through the code a worker runs).
     scheduler : str, optional
         Address of a running scheduler, ``tcp://HOST:8786``.
     workers : int, optional
@@ -282,7 +288,7 @@ def sweep(source, vary: Sequence[str | Vary], *, design: str = "grid", samples: 
     done, computed = run.execute(client, scheduler, workers, chunk, progress)
     result = SweepResult(str(getattr(template, "source", source)), analysis, design, names, outputs,
                          _units(template, varies, outputs), points, tuple(done[i] for i in range(len(points))), key,
-                         computed, len(points) - computed, time.perf_counter() - started)
+                         computed, len(points) - computed, time.perf_counter() - started, executed=run.executed)
     return run.publish(result, figures) if out is not None else result
 
 
@@ -303,6 +309,7 @@ class _Run:
     options: dict
     key: str
     out: str | Path | None
+    executed: str = field(default="", init=False)
 
     def execute(self, client, scheduler, workers, chunk, progress) -> tuple[dict, int]:
         """Every design's result (finished ones from earlier runs, the rest computed) and how many were computed."""
@@ -330,18 +337,26 @@ class _Run:
             if progress is not None:
                 progress(counts[0], counts[1], len(self.points))
 
+        self.executed = _executed(len(missing), len(self.points), self.analysis, client, scheduler, workers)
         if missing:
-            with contextlib.ExitStack() as stack:
-                if client is None:
-                    client = stack.enter_context(engine.cluster(scheduler, workers))
-                try:
-                    engine.run_points(client, self.template, self.fixed, self.names, missing, self.outputs,
-                                      self.analysis, self.options, chunk=chunk, on_results=finished)
-                finally:
-                    if partial is not None:
-                        partial.close()
+            try:
+                self._compute(missing, client, scheduler, workers, chunk, finished)
+            finally:
+                if partial is not None:
+                    partial.close()
         self._partial = partial
         return done, len(missing)
+
+    def _compute(self, missing: dict, client, scheduler, workers, chunk, finished: Callable) -> None:
+        """The missing designs: in this process when :func:`_executed` said so, else on the cluster."""
+        arguments = (self.template, self.fixed, self.names, missing, self.outputs, self.analysis, self.options)
+        if self.executed.startswith("in-process"):
+            engine.run_in_process(*arguments, chunk=chunk, on_results=finished)
+            return
+        with contextlib.ExitStack() as stack:
+            if client is None:
+                client = stack.enter_context(engine.cluster(scheduler, workers))
+            engine.run_points(client, *arguments, chunk=chunk, on_results=finished)
 
     def publish(self, result: SweepResult, figures: bool) -> SweepResult:
         """Write ``out`` complete (tables, ``sweep.json``, figures) and drop the partial results."""
@@ -361,6 +376,25 @@ class _Run:
         if self._partial is not None:
             self._partial.remove()
         return result
+
+
+def _executed(missing: int, total: int, analysis: str, client, scheduler, workers) -> str:
+    """Where the ``missing`` designs run and why: this process when no cluster was asked for and their estimated
+    serial time is under what a local cluster takes to start (:func:`flexdyn.design.engine.in_process`)."""
+    if missing == 0:
+        return f"nothing computed: all {total} designs from an earlier run"
+    if client is not None:
+        return f"on the given dask client, {missing} designs"
+    if scheduler is not None:
+        return f"on the scheduler {scheduler}, {missing} designs"
+    if workers is not None:
+        return f"on a local cluster of {workers} workers (asked for), {missing} designs"
+    estimate = engine.estimated_serial_time(missing, analysis)
+    if engine.in_process(missing, analysis):
+        return (f"in-process, {missing} designs (about {estimate:.2g} s serially): a local cluster would take "
+                "longer to start")
+    return (f"on a local cluster, one worker per core, {missing} designs (about {estimate:.2g} s serially, over "
+            f"the {engine.IN_PROCESS_BUDGET:g} s below which they run in-process)")
 
 
 def _figures(folder: Path, result: SweepResult) -> list[str]:

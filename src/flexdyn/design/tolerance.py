@@ -13,7 +13,11 @@ estimates of the outputs' spread, all from designs run on dask.distributed (:mod
   stds of the parameters, and parts from it when the tolerances reach the curvature.
 * Variance-based: first-order and total Sobol' indices of each output from SALib (its Saltelli/Sobol' sampler,
   ``sobol_samples`` base samples, ``sobol_samples * (D + 2)`` designs, and its analyser), with their 95 %
-  confidence half-widths.
+  confidence half-widths. These designs are run besides the Monte-Carlo ones (by default 256 (D + 2): 768 for one
+  parameter, more than the Monte-Carlo samples of a small study): ``sobol_samples=0`` leaves them out.
+
+Every design is counted by purpose in :attr:`ToleranceResult.designs` (the nominal, the 2 D central differences,
+the Monte-Carlo samples, the Sobol' designs).
 
 Examples
 --------
@@ -26,6 +30,7 @@ Tolerance(name='t', unit='m', distribution='normal', width=1e-05)
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import re
@@ -210,14 +215,18 @@ class ToleranceResult:
         SALib base samples (0: not computed).
     failed : int
         Invalid Monte-Carlo designs.
-    first_error : str or None
-        Why the first invalid Monte-Carlo design is invalid (None: all valid).
     sobol_note : str or None
         Why there are no Sobol' indices.
     wall_time : float
         s.
     files : tuple of str
         Files written.
+    first_error : str or None
+        Why the first invalid Monte-Carlo design is invalid (None: all valid).
+    sobol_designs : int
+        The Sobol' designs run (``sobol_samples * (D + 2)``, 0 when not computed).
+    executed : str
+        Where the designs ran and why (in this process for a small run, a local cluster, a scheduler).
     """
 
     source: str
@@ -240,6 +249,16 @@ class ToleranceResult:
     wall_time: float = 0.0
     files: tuple[str, ...] = field(default=())
     first_error: str | None = None
+    sobol_designs: int = 0
+    executed: str = ""
+
+    @property
+    def designs(self) -> dict[str, int]:
+        """Every design the study ran, by purpose: ``nominal`` (1), ``differences`` (2 D, the central differences),
+        ``monte_carlo`` (N), ``sobol`` (``sobol_samples * (D + 2)``) and their ``total``."""
+        counts = {"nominal": 1, "differences": 2 * len(self.tolerances), "monte_carlo": int(self.samples.shape[0]),
+                  "sobol": self.sobol_designs}
+        return counts | {"total": sum(counts.values())}
 
     @property
     def parameters(self) -> tuple[str, ...]:
@@ -268,7 +287,8 @@ class ToleranceResult:
         dict
             ``outputs`` ({name: {"mean", "std", "p05", "p95"}}), ``sensitivity``, ``sobol``, with the nominal
             design, the first-order std, the tolerances and how they were computed; ``failed`` and
-            ``first_error`` (why the first invalid Monte-Carlo design is invalid).
+            ``first_error`` (why the first invalid Monte-Carlo design is invalid); ``designs`` (every design run,
+            by purpose: :attr:`designs`) and ``executed`` (where they ran).
         """
         return {"source": self.source, "analysis": self.analysis, "version": __version__,
                 "parameters": {t.name: {"nominal": self.nominal_parameters[t.name], "distribution": t.distribution,
@@ -279,7 +299,7 @@ class ToleranceResult:
                 "sampling_error": {o: self.sampling_error(o) for o in self.outputs},
                 "step": self.step, "sobol_samples": self.sobol_samples, "sobol": self.sobol,
                 "sobol_note": self.sobol_note, "first_error": self.first_error, "wall_time": self.wall_time,
-                "files": list(self.files)}
+                "designs": self.designs, "executed": self.executed, "files": list(self.files)}
 
     def __repr__(self) -> str:
         first = self.outputs[0]
@@ -465,8 +485,9 @@ def tolerance(source, tol: Sequence[str | Tolerance], *, samples: int = 1000, ou
     if done[0].error is not None:
         raise InputError(f"the nominal design is invalid: {done[0].error}", parameter="tol")
     errors = tuple(done[i].error for i in range(plan.points.shape[0]))
-    result = _result(template, source, analysis, tols, outputs, units, nominal, plan, table, step, sobol_samples,
-                     seed, started, errors)
+    result = dataclasses.replace(_result(template, source, analysis, tols, outputs, units, nominal, plan, table,
+                                         step, sobol_samples, seed, started, errors),
+                                 sobol_designs=plan.n_sobol, executed=run.executed)
     return _publish(run, result, plan, done, figures) if out is not None else result
 
 
@@ -503,8 +524,6 @@ def _result(template, source, analysis, tols, outputs, units, nominal, plan, tab
 
 def _publish(run, result: ToleranceResult, plan: _Plan, done: dict, figures: bool) -> ToleranceResult:
     """``out``: the Monte-Carlo designs as tables, ``tolerance.json`` and the figures, published complete."""
-    import dataclasses
-
     from ..outputs import output_folder, write_json
     from ..report.figures import save_figure
     from . import store
