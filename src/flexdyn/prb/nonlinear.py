@@ -401,13 +401,14 @@ def mobility(system: NonlinearPRB) -> Mobility:
     if not scale > 0:  # no first-order motion turns a body
         return Mobility(J.shape[0], redundant, N.shape[1], False, 0.0)
     binding = float(max(np.linalg.norm(R.T @ (c[:, None] * R), 2) for c in C) / scale)
-    measure = _smallest_residual(C, R) / scale if binding > _LOCK_TOLERANCE else 0.0
+    measure = _smallest_residual(C, R, scale) if binding > _LOCK_TOLERANCE else 0.0
     return Mobility(J.shape[0], redundant, N.shape[1], bool(measure > _LOCK_TOLERANCE), float(measure), binding)
 
 
-def _smallest_residual(C: np.ndarray, R: np.ndarray) -> float:
-    """min over unit ``a`` of ``|C (R a)^2|``: exact for one first-order motion, else least squares from several
-    starts on ``[C (R a)^2, |a|^2 - 1]`` (Gauss-Newton drives a compatible motion's residual to round-off)."""
+def _smallest_residual(C: np.ndarray, R: np.ndarray, scale: float) -> float:
+    """min over unit ``a`` of ``|C (R a)^2| / scale``: exact for one first-order motion, else least squares from
+    several starts on ``[C (R a)^2 / scale, |a|^2 - 1]`` (a compatible motion's residual falls to round-off)."""
+    C = C / scale
     d = R.shape[1]
     if d == 1:
         return float(np.linalg.norm(C @ R[:, 0] ** 2))
@@ -416,11 +417,16 @@ def _smallest_residual(C: np.ndarray, R: np.ndarray) -> float:
     def residuals(a):
         return np.append(C @ (R @ a) ** 2, a @ a - 1.0)
 
-    starts = [*np.eye(d), *np.random.default_rng(0).standard_normal((d, d))]
+    def jacobian(a):
+        return np.vstack([2.0 * C @ ((R @ a)[:, None] * R), 2.0 * a])
+
     best = np.inf
-    for a0 in starts:
-        a = least_squares(residuals, a0 / np.linalg.norm(a0), xtol=1e-15, ftol=1e-15, gtol=1e-15).x
+    for a0 in [*np.eye(d), *np.random.default_rng(0).standard_normal((d, d))]:
+        a = least_squares(residuals, a0 / np.linalg.norm(a0), jac=jacobian, xtol=1e-12, ftol=1e-12, gtol=1e-12,
+                          max_nfev=200).x
         best = min(best, float(np.linalg.norm(C @ (R @ (a / np.linalg.norm(a))) ** 2)))
+        if best < 1e-3 * _LOCK_TOLERANCE:
+            break
     return best
 
 
