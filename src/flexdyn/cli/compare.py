@@ -176,6 +176,14 @@ def print_energy(result) -> None:
             console.print(Text(f"  {line}", style="yellow"))
 
 
+def _stress_unit(largest: float) -> tuple[str, float, int]:
+    """The stress table's unit (MPa from 1 MPa up, else kPa), its size in Pa, and the decimals that give the
+    largest value, ``largest`` Pa, four significant figures (plain numbers, no exponent)."""
+    unit, per = ("MPa", 1e6) if abs(largest) >= 1e6 else ("kPa", 1e3)
+    scaled = abs(largest) / per
+    return unit, per, max(0, 3 - math.floor(math.log10(scaled))) if scaled > 0 and math.isfinite(scaled) else 3
+
+
 def print_statics(result) -> None:
     """Amplification, port stiffness and stroke of every model, and the FE neck stresses beside the closed form."""
     study = result.details.get("statics") or {}
@@ -202,19 +210,22 @@ def print_statics(result) -> None:
     console.print(table)
     neck = study.get("neck") or {}
     if neck:
-        stresses = Table(title=f"Peak stress per neck for {load.get('force', 1):g} N at {load['port']} (kPa)",
+        largest = max([v for src in study["sources"].values() for v in src["hinge_stresses"].values()] or [0.0])
+        unit, per, decimals = _stress_unit(max([largest, *[fe[k] for fe in neck.values()
+                                                          for k in ("von_mises", "principal", "closed_form")]]))
+        stresses = Table(title=f"Peak stress per neck for {load.get('force', 1):g} N at {load['port']} ({unit})",
                          show_edge=False)
         for column in ("hinge", *[_NAMES.get(n, n) for n in names if n != "fem"], "FE von Mises", "FE principal",
                        "closed form (FE forces)", "K_t"):
             stresses.add_column(column, justify="right")
-        largest = max([v for src in study["sources"].values() for v in src["hinge_stresses"].values()] or [0.0])
         for h, fe in neck.items():
-            prb = [study["sources"][n]["hinge_stresses"].get(h, math.nan) / 1e3 for n in names if n != "fem"]
-            prb = [0.0 if abs(v) < 1e-9 * largest / 1e3 else v for v in prb]  # round-off of a zero moment
+            prb = [study["sources"][n]["hinge_stresses"].get(h, math.nan) for n in names if n != "fem"]
+            prb = [0.0 if abs(v) < 1e-9 * largest else v for v in prb]  # round-off of a zero moment
             mark = " *" if fe.get("singular") else ""
-            stresses.add_row(h, *[f"{v:.4g}" for v in prb], f"{fe['von_mises'] / 1e3:.4g}{mark}",
-                             f"{fe['principal'] / 1e3:.4g}{mark}", f"{fe['closed_form'] / 1e3:.4g}",
-                             f"{fe['kt']:.4g}")
+            stresses.add_row(h, *[f"{v / per:.{decimals}f}" for v in prb],
+                             f"{fe['von_mises'] / per:.{decimals}f}{mark}",
+                             f"{fe['principal'] / per:.{decimals}f}{mark}",
+                             f"{fe['closed_form'] / per:.{decimals}f}", f"{fe['kt']:.4g}")
         console.print(stresses)
         console.print(Text("  FE: largest stress over the notch at the elements' nodes; closed form: the largest "
                            "|N| / (b h) + 6 |M + V x| / (b h^2) along the neck (K_t on the bending at the thinnest "
