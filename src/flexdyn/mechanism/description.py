@@ -137,9 +137,14 @@ class Description:
         description : Description
             The compiled description.
         problems : list of str
-            The parameter table's problems (``FILE: [parameters]: rule``); empty when it compiled and evaluated.
+            Top-level keys that sit in a table (:func:`~flexdyn.mechanism.schema.misplaced_keys`), else the
+            parameter table's problems (``FILE: [parameters]: rule``); empty when it compiled and evaluated.
         """
         data = dict(data)
+        misplaced = schema.misplaced_keys(data)  # before the tables they make wrong: one message each
+        if misplaced:
+            return cls(data, ParameterTable({}, (), where, scale), {}, where, {}, scale), [
+                f"{where}: {m}" for m in misplaced]
         table, problems = ParameterTable.from_table(data.pop("parameters", {}), where, scale)
         if problems:
             return cls(data, table, {}, where, {}, scale), problems

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import functools
 import math
+import typing
 from typing import Annotated, Any
 
 import numpy as np
@@ -58,6 +59,7 @@ __all__ = [
     "PortEntry",
     "RayleighEntry",
     "SensorEntry",
+    "misplaced_keys",
     "show",
 ]
 
@@ -221,16 +223,27 @@ def _coordinate(value: Any, scale: float, field: str) -> float:
         _fail(f"{field} = {show(value)}: a coordinate is a number (in the file's length_unit) or a length "
               "string like '4.7 mm'")
     if isinstance(value, str):
+        if _leading_number(value) is not None and len(value.split()) == 1 and not isinstance(value, Evaluated):
+            unit = _unit_name(scale)
+            _fail(f"{field} = {value!r} is text without a unit: a bare number is in the file's length_unit "
+                  f"({unit}): write {value.strip()} without quotes, or '{value.strip()} {unit}'")
         return _si_scalar(value, "m", field, position=True)
     if not math.isfinite(value):
         _fail(f"{field} = {show(value)} is not finite")
     return _in_range(float(value) * scale, value, "m", field, position=True)
 
 
+def _unit_name(scale: float) -> str:
+    """The name of a length unit of ``scale`` m, for messages (the common ones; else its size in m)."""
+    names = {"mm": 1e-3, "m": 1.0, "cm": 1e-2, "um": 1e-6, "in": 0.0254, "ft": 0.3048, "mil": 2.54e-5}
+    return next((n for n, s in names.items() if math.isclose(s, scale, rel_tol=1e-12)), f"{scale:g} m")
+
+
 def _point_value(value: Any, scale: float, field: str) -> tuple[float, float]:
     if not isinstance(value, list | tuple) or len(value) != 2:
         _fail(f"{field} = {show(value)}, expected a point [x, y]")
-    return (_coordinate(value[0], scale, field), _coordinate(value[1], scale, field))
+    return (_coordinate(value[0], scale, f"{field}[0]" if isinstance(value[0], str) else field),
+            _coordinate(value[1], scale, f"{field}[1]" if isinstance(value[1], str) else field))
 
 
 def _point(value: Any, info: ValidationInfo) -> tuple[float, float]:
@@ -762,3 +775,58 @@ class Document(_Entry):
     actuator: list[ActuatorEntry] = []
     damping: DampingEntry = DampingEntry()
     lumped: LumpedEntry | None = None
+
+
+def _entry_model(annotation: Any) -> type[BaseModel] | None:
+    """The entry model in a field's annotation (``list[BodyEntry]``, ``Annotated[MaterialEntry, ...]``)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _entry_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def misplaced_keys(data: Any) -> list[str]:
+    """Top-level keys that TOML put into a table because they were written after its header.
+
+    In TOML every key after a ``[table]`` (or ``[[table]]``) header belongs to that table, so a file that opens
+    with ``[parameters]`` and then says ``material = "Al 7075-T6"`` has a parameter called ``material``. A key
+    that is one of :class:`Document`'s top-level keys and that the table does not take (every key, for
+    ``[parameters]``) is reported once, with the fix.
+
+    Parameters
+    ----------
+    data : mapping
+        The parsed file (the dict ``tomllib`` gives).
+
+    Returns
+    -------
+    list of str
+        One message per misplaced key (empty when there is none).
+
+    Examples
+    --------
+    >>> misplaced_keys({"parameters": {"t": "0.5 mm", "material": "Al 7075-T6"}})[0][:48]
+    "'material' is a top-level key, but it sits in [p"
+    """
+    if not isinstance(data, dict):
+        return []
+    top = set(Document.model_fields) - {"parameters"}
+    messages = []
+    for key, value in data.items():
+        field = Document.model_fields.get(key)
+        if field is None:
+            continue  # an unknown table: the schema names it
+        model = _entry_model(field.annotation)
+        allowed = set(model.model_fields) if model is not None else set()
+        header = f"[[{key}]]" if key in ARRAY_TABLES else f"[{key}]"
+        entries = [(header, value)] if isinstance(value, dict) else []
+        if key in ARRAY_TABLES and isinstance(value, list):
+            entries = [(f"{header} #{i + 1}", v) for i, v in enumerate(value) if isinstance(v, dict)]
+        for where, entry in entries:
+            messages += [f"{k!r} is a top-level key, but it sits in {where}: in TOML every key after a [table] "
+                         f"header belongs to that table; move {header} below the top-level keys"
+                         for k in entry if k in top and k not in allowed]
+    return messages
