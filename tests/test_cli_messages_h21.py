@@ -186,7 +186,7 @@ def test_damping_without_a_rate_says_what_to_do(tmp_path, capsys):
     np.savetxt(path, x[:, None], header="acc [m/s^2]", comments="")
     assert main(["damping", str(path)]) == 2
     err = capsys.readouterr().err
-    assert "give --fs 25600 (Hz, or '25.6 kHz'), or a comment line '# fs = 25.6 kHz' in the file" in err, err
+    assert "give --fs 25600 (Hz, or '25.6 kHz'), or in a text file a comment line '# fs = 25.6 kHz'" in err, err
     assert err.count("--fs") == 1 and "on the command line" not in err and "give fs" not in err
     # The header line the message offers gives the decay's frequency and damping (0.1 % and 1 %: a noise-free
     # record of 62 periods, fitted to far better than that).

@@ -400,8 +400,8 @@ def _time_axis(cols: _Columns, dt, roles, time_known, assumptions) -> tuple[floa
             )
         return file_dt, float(time[0])
     if dt is None:
-        raise InputError(f"{source}: no time column and no sampling rate: give fs=25600 (Hz, or '25.6 kHz'), or a "
-                         "comment line '# fs = 25.6 kHz' in the file (on the command line: give --fs 25600)",
+        raise InputError(f"{source}: no time column and no sampling rate: give fs=25600 (Hz, or '25.6 kHz'), or in a "
+                         "text file a comment line '# fs = 25.6 kHz' (on the command line: give --fs 25600)",
                          parameter="fs")
     return dt, 0.0
 
