@@ -62,6 +62,7 @@ def identify(
     min_relative_energy: float = 1e-4,
     force=None,
     onset_uncertainty: bool = True,
+    start: float | None = None,
 ) -> IdentificationResult:
     """Identify frequency and damping of the modes in a free-decay record.
 
@@ -98,6 +99,10 @@ def identify(
     onset_uncertainty : bool
         For ``nls`` and ``pencil``: add the spread of refits with the onset moved a quarter period either way to
         the CRLB in quadrature (:mod:`.onset`).
+    start : float, optional
+        The onset of the free decay (the time of the release or impact), s from the record's first sample (not
+        from its first time stamp), rounded to the nearest sample, instead of the onset found (and instead of a
+        force channel's); the onset-uncertainty refits still move it a quarter period either way.
 
     Returns
     -------
@@ -108,7 +113,8 @@ def identify(
     Raises
     ------
     InputError
-        For a bad option or a record with no identifiable decay; the message names the record.
+        For a bad option, a ``start`` outside the record or a record with no identifiable decay; the message
+        names the record.
 
     Examples
     --------
@@ -122,7 +128,8 @@ def identify(
     # contend and make it several times slower (a 251 x 251 eigh: 0.9 s threaded on a loaded 2-core machine, 17 ms
     # on one thread).
     request = _Request(method=method, band=band, modes=modes, detrend=detrend, trim=trim, bootstrap=bootstrap,
-                       seed=seed, min_relative_energy=min_relative_energy, onset_uncertainty=onset_uncertainty)
+                       seed=seed, min_relative_energy=min_relative_energy, onset_uncertainty=onset_uncertainty,
+                       start=start)
     with threadpool_limits(limits=1, user_api="blas"):
         return _identify(data, dt, quantity, force, request)
 
@@ -140,6 +147,7 @@ class _Request:
     seed: int
     min_relative_energy: float
     onset_uncertainty: bool
+    start: float | None = None
 
     @property
     def method_used(self) -> str:
@@ -205,7 +213,7 @@ def _identify_record(record, request: _Request) -> IdentificationResult:
     # Model fits use every sample after the onset (noise-only samples cost time, not accuracy); the
     # peak- and envelope-based estimators need the record cut at the noise floor.
     cut = request.trim and method_used in SINGLE_MODE and method_used != "half-power"
-    located = locate(record)
+    located = locate(record, start=request.start)
     prepared = located.prepare(detrend=request.detrend, trim=cut)
     dt = prepared.dt
     assumptions = [
@@ -278,7 +286,7 @@ def _refit(located, request: _Request, shift_samples, fit: _Fit):
     prepared = located.prepare(detrend=request.detrend, trim=False, onset_shift=shift_samples)
     band_filter = None if request.band is None else BandPass(request.band, prepared.dt, prepared.segment.size)
     data = fit_samples(prepared.segment, prepared.dt, band_filter)
-    clamped = located.start.onset + shift_samples < 0
+    clamped = located.start.onset + shift_samples < located.earliest
     return refit_from(data, request.options(band_filter), fit, clamped=clamped).modes
 
 

@@ -209,8 +209,9 @@ def _residual_trial(y, dt, fit, test: SignificanceTest, duration):
             test.threshold_at(dof) - 8):
         return None
     trial = varpro_fit(y, dt, np.append(fit.sigma, sigma0), np.append(fit.omega, omega0), offset=True)
-    _, z_new = modal_from_pole(trial.sigma[-1], trial.omega[-1])
-    if not (trial.sigma[-1] > 0 and z_new <= MAX_ZETA and np.all(trial.sigma > 0)):
+    # every term, not only the new one: the joint fit can push an earlier mode past MAX_ZETA (a held plateau
+    # fitted as a 4 Hz term with zeta 0.85 got through here)
+    if not (np.all(trial.sigma > 0) and np.all(modal_from_pole(trial.sigma, trial.omega)[1] <= MAX_ZETA)):
         return None
     rss_new = float(trial.residual @ trial.residual)
     if not test.passes(rss_old - rss_new, rss_new, dof, trial.omega[-1] / (2 * np.pi)):

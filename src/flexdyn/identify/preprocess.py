@@ -223,21 +223,61 @@ def find_onset(x: np.ndarray, force_check: ForceCheck | None = None, dt: float |
     -------
     int
         The onset, a sample index.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> held = np.r_[np.ones(200), np.cos(2 * np.pi * 120 * np.arange(800) / 5000)]  # held at 1, let go
+    >>> find_onset(held, dt=1 / 5000)  # the first sample off the plateau
+    201
     """
     if force_check is not None:
         return force_check.pulse_end_index
     x = np.asarray(x, dtype=float)
-    return _onset_from_level(x, np.abs(x - np.median(x)), dt)
+    return _onset_from_level(x, np.abs(x - np.median(x)), dt, _pre_level(x))
 
 
-def _onset_from_level(x: np.ndarray, level: np.ndarray, dt: float | None) -> int:
-    """:func:`find_onset` without a force channel, from ``level = |x - median(x)|``."""
+@dataclass(frozen=True)
+class _PreLevel:
+    """A quiet pre-trigger at another level than the decay's final one: its level and noise, the final level."""
+
+    level: float
+    noise: float
+    final: float
+
+
+def _pre_level(x: np.ndarray) -> _PreLevel | None:
+    """The pre-trigger's level when the record starts quiet at another level than the one its decay ends at (the
+    median of the last 20 %), by more than half the rise threshold (closer, the pre-trigger stays below the
+    threshold about the whole record's median); ``None`` otherwise (the level is then judged from that median)."""
+    if x.size < 64:
+        return None
+    head = x[: max(16, min(256, x.size // 100))]
+    level = float(np.median(head))
+    deviation = head - level
+    noise = 1.4826 * float(np.median(np.abs(deviation)))
+    final = float(np.median(x[int(0.8 * x.size) :]))
+    peak = float(np.max(np.abs(x - final)))
+    # quiet: the head's samples are uncorrelated from one to the next (noise, not the start of an oscillation)
+    power = float(deviation @ deviation)
+    quiet = power == 0 or float(deviation[1:] @ deviation[:-1]) < 0.5 * power
+    step = abs(level - final)
+    if not quiet or step <= 0.5 * _rise_threshold(x, peak):
+        return None
+    return _PreLevel(level, noise, final)
+
+
+def _onset_from_level(x: np.ndarray, level: np.ndarray, dt: float | None, pre: _PreLevel | None = None) -> int:
+    """:func:`find_onset` without a force channel, from ``level = |x - median(x)|`` (from the pre-trigger's and
+    the final level when the pre-trigger is at another level, ``pre``)."""
+    if pre is not None:
+        level = np.abs(x - pre.final)
     peak = int(np.argmax(level))
     if dt is None or x.size < 8:
         return peak
     # the excitation is where the response first rises out of the pre-trigger; the largest |x| itself can come
     # many periods later, where close modes that start in opposite phase beat in phase
-    start = int(np.argmax(level > _rise_threshold(x, level[peak])))
+    start = _rise(x, level, pre)
     half_period = int(0.5 / (dominant_frequency(x[start:], dt) * dt)) if x.size - start > 8 else 1
     stop = min(x.size - 1, start + max(half_period, 2))
     steps = np.abs(np.diff(x[start : stop + 1]))
@@ -248,9 +288,44 @@ def _onset_from_level(x: np.ndarray, level: np.ndarray, dt: float | None) -> int
     large = np.nonzero((steps > 0.5 * steps.max()) & (steps > 2.0 * later.max()))[0]
     if large.size:
         return int(min(start + int(large[-1]) + 2, x.size - 1))
+    if pre is not None and _released(x, start, pre):
+        return _plateau_end(x, start, pre)
     # no jump stands out (modes near the sampling rate move as fast as the pulse): the largest |x| in that
     # half period; the onset uncertainty (a quarter period either way) covers the choice
     return start + int(np.argmax(level[start : stop + 1]))
+
+
+def _rise(x: np.ndarray, level: np.ndarray, pre: _PreLevel | None) -> int:
+    """The first sample out of the pre-trigger: ``level`` above the rise threshold, or off the pre-trigger's own
+    level by 6 of its noise std and by a tenth of the step (a slow drift of a plateau does not count)."""
+    peak = float(np.max(level))
+    if pre is None:
+        return int(np.argmax(level > _rise_threshold(x, peak)))
+    # 6 noise std, not capped at 10 % of the peak: the plateau's noise is known, and 10 % of a plateau at 5 %
+    # noise is 2 std, which its noise crosses many times before it ends
+    threshold = max(6.0 * pre.noise, 1e-3 * peak, 0.1 * abs(pre.level - pre.final))
+    return int(np.argmax(np.abs(x - pre.level) > threshold))
+
+
+def _released(x: np.ndarray, start: int, pre: _PreLevel) -> bool:
+    """Whether the record is held at its pre-trigger level and let go: it leaves the plateau towards the final
+    level, and the plateau is about the largest excursion from the final level (80 % of it, within the noise)."""
+    held = pre.level - pre.final
+    towards = np.sign(x[start] - pre.level) == -np.sign(held)
+    largest = float(np.max(np.abs(x[start:] - pre.final)))
+    return bool(towards and abs(held) >= 0.8 * largest - 6.0 * pre.noise)
+
+
+def _plateau_end(x: np.ndarray, start: int, pre: _PreLevel) -> int:
+    """The first sample off the plateau: back from where the signal leaves it by the rise threshold, while the
+    samples before are more than 2 noise std off the plateau's level just before (zero velocity at the release;
+    the plateau's level there, so that a drift does not count)."""
+    before = x[max(0, start - 72) : max(0, start - 8)]
+    plateau = float(np.median(before)) if before.size >= 16 else pre.level
+    onset = start
+    while onset > 0 and abs(x[onset - 1] - plateau) > 2.0 * pre.noise:
+        onset -= 1
+    return onset
 
 
 def _windowed_rms(x: np.ndarray, window: int) -> np.ndarray:
@@ -314,7 +389,8 @@ def signal_scale(x: np.ndarray) -> float:
     return float(np.ldexp(1.0, int(np.frexp(peak)[1]) - 1))
 
 
-def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_shift: int = 0) -> Prepared:
+def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_shift: int = 0,
+            start: float | None = None) -> Prepared:
     """Find the free decay in ``record`` and remove offset (and trend); raise for records with no usable decay.
 
     Parameters
@@ -328,6 +404,9 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_
         End the segment where the decay reaches the noise floor.
     onset_shift : int
         Samples the onset found is moved by (negative: earlier), never before sample 0.
+    start : float, optional
+        The onset given instead of found: the time of the release or impact, s from the record's first sample
+        (rounded to the nearest sample); see :func:`locate`.
 
     Returns
     -------
@@ -337,7 +416,8 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_
     Raises
     ------
     InputError
-        A signal that grows instead of decaying, too few samples after the onset, a constant signal.
+        A signal that grows instead of decaying, too few samples after the onset, a constant signal, a ``start``
+        outside the record.
 
     Examples
     --------
@@ -346,7 +426,7 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_
     >>> round(prepared.time_origin, 3), prepared.assumptions[0]
     (0.052, "onset: after the response's jump where it first rises out of the pre-trigger noise (no force channel)")
     """
-    return locate(record).prepare(detrend=detrend, trim=trim, onset_shift=onset_shift)
+    return locate(record, start=start).prepare(detrend=detrend, trim=trim, onset_shift=onset_shift)
 
 
 @dataclass(frozen=True)
@@ -378,6 +458,12 @@ class Located:
         The onset found (sample), the force check and the assumption made.
     pre : ndarray
         The pre-trigger samples (divided by ``scale``).
+    stepped : bool
+        Whether the pre-trigger is at another level than the decay ends at: the offset (and trend) then come from
+        the last 20 % of the record, the pre-trigger giving only the noise.
+    earliest : int
+        The sample an onset shift stops at: 0, or the first sample off a pre-trigger at another level (the
+        samples before it are not part of any decay).
     """
 
     record: Record
@@ -385,6 +471,8 @@ class Located:
     x: np.ndarray
     start: _Start
     pre: np.ndarray
+    stepped: bool = False
+    earliest: int = 0
 
     def prepare(self, detrend: str = "constant", trim: bool = True, onset_shift: int = 0) -> Prepared:
         """The free-decay segment from the onset found moved by ``onset_shift`` (see :func:`prepare`).
@@ -396,7 +484,7 @@ class Located:
         trim : bool
             End the segment where the decay reaches the noise floor.
         onset_shift : int
-            Samples the onset is moved by (negative: earlier), never before sample 0.
+            Samples the onset is moved by (negative: earlier), never before :attr:`earliest`.
 
         Returns
         -------
@@ -404,12 +492,13 @@ class Located:
             The segment and how it was found.
         """
         record, x, scale, dt = self.record, self.x, self.scale, self.record.dt
-        start = replace(self.start, onset=max(0, self.start.onset + int(onset_shift)))
+        start = replace(self.start, onset=max(self.earliest, self.start.onset + int(onset_shift)))
         _refuse_short(record, x, start)
         tail = x[start.onset + int(0.8 * (x.size - start.onset)) :]
         if detrend not in ("constant", "linear", "none"):
             raise InputError(f"detrend={detrend!r}: must be constant, linear or none", parameter="detrend")
-        trend, trend_assumption = _trend(x, dt, self.pre, tail, detrend)
+        trend, trend_assumption = (_tail_trend(x, dt, tail, detrend) if self.stepped
+                                   else _trend(x, dt, self.pre, tail, detrend))
         decay = (x - trend)[start.onset :]
         noise_rms = float(np.std(self.pre - trend[: self.pre.size])) if self.pre.size >= 64 else float("nan")
         end = _useful_end(record, decay, start.onset, trim, noise_rms, scale)
@@ -429,13 +518,16 @@ class Located:
         )
 
 
-def locate(record: Record) -> Located:
+def locate(record: Record, start: float | None = None) -> Located:
     """Scale the record, find the onset of its free decay and its pre-trigger (see the module text).
 
     Parameters
     ----------
     record : Record
         The record.
+    start : float, optional
+        The onset given instead of found: the time of the release or impact in s from the record's first sample
+        (not from ``record.t0``), rounded to the nearest sample.
 
     Returns
     -------
@@ -445,7 +537,7 @@ def locate(record: Record) -> Located:
     Raises
     ------
     InputError
-        A signal that grows instead of decaying, a constant force channel.
+        A signal that grows instead of decaying, a constant force channel, a ``start`` outside the record.
 
     Examples
     --------
@@ -453,28 +545,81 @@ def locate(record: Record) -> Located:
     >>> located = locate(fd.identify.synthetic.paper_record("before", seed=0))
     >>> located.prepare(onset_shift=-3).onset == located.prepare().onset - 3
     True
+    >>> locate(fd.identify.synthetic.paper_record("before", seed=0), start=0.1).start.onset
+    500
     """
     scale = signal_scale(record.signal)
     x = np.asarray(record.signal, dtype=float) / scale
     # |x - median| once: the onset search, the growth check and the pre-trigger all read it
     level = np.abs(x - np.median(x))
-    start = _start(record, x, level)
-    _refuse_growth(record, x, level, start)
-    return Located(record, scale, x, start, _pre_trigger(record, x, level, start.force))
+    pre_level = _pre_level(x) if record.force is None else None
+    if start is None:
+        found = _start(record, x, level, pre_level)
+        _refuse_growth(record, x, level, found)
+    else:
+        found = _given_start(record, start)
+    pre = _pre_trigger(record, x, level, found.force, pre_level)
+    earliest = 0
+    if start is not None:
+        pre = pre[: max(0, found.onset - 1)]
+    elif pre_level is not None:
+        earliest = min(found.onset, _rise(x, np.abs(x - pre_level.final), pre_level))
+    return Located(record, scale, x, found, pre, stepped=pre_level is not None, earliest=earliest)
 
 
-def _start(record: Record, x: np.ndarray, level: np.ndarray) -> _Start:
+def _given_start(record: Record, start) -> _Start:
+    """The onset given as a time (s from the first sample): checked inside the record, rounded to a sample."""
+    duration = record.signal.size * record.dt
+    try:
+        value = float(start)
+    except (TypeError, ValueError):
+        raise InputError(f"{record.name}: start = {start!r} is not a number (the onset, s from the record's first "
+                         f"sample)", parameter="start") from None
+    if not (np.isfinite(value) and 0 <= value < duration):
+        raise InputError(f"{record.name}: start = {value:g} s is outside the record: the onset must be a time in s "
+                         f"from its first sample, 0 <= start < {duration:g} s (its duration)", parameter="start")
+    onset = min(round(value / record.dt), record.signal.size - 1)
+    return _Start(onset, None, f"onset: given, start = {value:g} s from the record's first sample (sample {onset})")
+
+
+def _start(record: Record, x: np.ndarray, level: np.ndarray, pre_level: _PreLevel | None = None) -> _Start:
     """The onset: the end of the force pulse, or found in the response (module text)."""
     force_check = None
     if record.force is not None:
         force_check = check_force(record.force, record.dt, source=f"{record.name} force")
         assumption = "onset: end of the force pulse (force below 2 % of its peak)"
         onset = force_check.pulse_end_index
+    elif pre_level is not None:
+        assumption = (f"onset: where the response leaves its pre-trigger level {pre_level.level:.4g} (the decay "
+                      f"ends at {pre_level.final:.4g}; in units of the record / {signal_scale(record.signal):g}): "
+                      f"after a jump there, or where a held plateau ends (no force channel)")
+        onset = _onset_from_level(x, level, record.dt, pre_level)
     else:
         assumption = ("onset: after the response's jump where it first rises out of the pre-trigger noise "
                       "(no force channel)")
         onset = _onset_from_level(x, level, record.dt)
-    return _Start(onset, force_check, assumption, () if force_check is None else force_check.warnings)
+    warnings = force_check.warnings if force_check is not None else _unjudged(record, x, onset, pre_level)
+    return _Start(onset, force_check, assumption, warnings)
+
+
+def _unjudged(record: Record, x: np.ndarray, onset: int, pre_level: _PreLevel | None) -> tuple[str, ...]:
+    """A warning when the record's start cannot be judged from the response: a pre-trigger at another level that
+    it never leaves, or an onset found among first samples that are white noise of more than 1/60 of the largest
+    response (its rise threshold, 6 std, is then capped at 10 % of the peak: the rise is lost in the noise)."""
+    where = f"the onset taken (t = {record.t0 + onset * record.dt:.6g} s) may be wrong; give it (start=, s)"
+    if pre_level is not None and onset == 0:
+        return (f"{record.name}: the record's start cannot be judged: it starts at another level than its decay "
+                f"ends at but does not leave it by 6 noise std; {where}",)
+    head = x[: max(16, min(256, x.size // 100))]
+    deviation = head - np.median(head)
+    noise = 1.4826 * float(np.median(np.abs(deviation)))
+    white = float(deviation[1:] @ deviation[:-1]) < 0.5 * float(deviation @ deviation)
+    peak = float(np.max(np.abs(x - np.median(x))))
+    if pre_level is None and white and onset < head.size and 6.0 * noise > 0.1 * peak:
+        # the rise was found among samples that look like white noise, at 6 noise std above 10 % of the peak
+        return (f"{record.name}: the record's start cannot be judged: its first samples are noise (std "
+                f"{noise / peak:.0%} of the largest response), in which the rise is lost; {where}",)
+    return ()
 
 
 def _refuse_growth(record: Record, x: np.ndarray, level: np.ndarray, start: _Start) -> None:
@@ -499,11 +644,16 @@ def _refuse_short(record: Record, x: np.ndarray, start: _Start) -> None:
         )
 
 
-def _pre_trigger(record: Record, x: np.ndarray, level: np.ndarray, force_check: ForceCheck | None) -> np.ndarray:
-    """The samples before the force rises, or (no force) before the signal first exceeds 10 % of its peak."""
+def _pre_trigger(record: Record, x: np.ndarray, level: np.ndarray, force_check: ForceCheck | None,
+                 pre_level: _PreLevel | None = None) -> np.ndarray:
+    """The samples before the force rises, or (no force) before the signal first exceeds 10 % of its peak (leaves
+    its own level by that much, when it is another level than the decay's final one)."""
     if force_check is not None:
         rising = np.nonzero(np.abs(record.force - np.median(record.force)) > 0.02 * force_check.peak_force)[0]
         pre_end = int(rising[0]) if rising.size else 0
+    elif pre_level is not None:
+        away = np.abs(x - pre_level.level)
+        pre_end = int(np.argmax(away > 0.1 * float(np.max(np.abs(x - pre_level.final)))))
     else:
         pre_end = int(np.argmax(level > 0.1 * level.max()))
     return x[: max(0, pre_end - 1)]
@@ -522,6 +672,20 @@ def _trend(x, dt, pre, tail, detrend) -> tuple[np.ndarray, tuple[str, ...]]:
     if pre.size >= 64:
         return np.full_like(x, float(np.mean(pre))), (f"offset: mean of the {pre.size} pre-trigger samples",)
     return np.full_like(x, float(np.mean(tail))), ("offset: mean of the last 20 % of the record",)
+
+
+def _tail_trend(x, dt, tail, detrend) -> tuple[np.ndarray, tuple[str, ...]]:
+    """(trend, assumption) when the pre-trigger is at another level than the decay ends at: from the last 20 % of
+    the record alone (its mean; a line through it for ``linear``)."""
+    if detrend == "none":
+        return np.zeros_like(x), ()
+    if detrend == "linear":
+        t = np.arange(x.size) * dt
+        slope, intercept = np.polyfit(t[x.size - tail.size :], tail, 1)
+        return intercept + slope * t, ("trend: line through the last 20 % of the record (the pre-trigger is at "
+                                       "another level)",)
+    return np.full_like(x, float(np.mean(tail))), ("offset: mean of the last 20 % of the record (the pre-trigger "
+                                                   "is at another level)",)
 
 
 @dataclass(frozen=True)
