@@ -98,7 +98,7 @@ def test_a_pre_trigger_at_another_level(level, noise, pre_trigger):
 
 @pytest.mark.parametrize(("noise", "onset", "drift", "detrend", "modes"), [
     (0.05, 0.8, 0.0, "constant", ((120.0, 0.005, 1.0),)),  # 5 % noise: 10 % of the plateau is only 2 std
-    (0.001, 0.1, 0.01, "linear", ((120.0, 0.005, 1.0),)),  # a drift of 8 noise std over the plateau
+    (0.001, 0.8, 0.01, "linear", ((120.0, 0.005, 1.0),)),  # a drift of 8 noise std over the plateau
     (0.01, 0.1, 0.0, "constant", ((120.0, 0.005, 0.7), (310.0, 0.012, 0.3))),
 ])
 def test_a_release(noise, onset, drift, detrend, modes):
