@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from flexdyn import fem, prb
 from flexdyn.cli import main
-from flexdyn.hinges import FitRangeWarning, fitted, make_profile
+from flexdyn.hinges import FitRangeWarning, compliance, fitted, make_profile
 from flexdyn.materials import Material
 from flexdyn.mechanism import loads
 
@@ -137,3 +137,19 @@ def test_the_cli_shows_the_range_warning_as_one_line(tmp_path, capsys):
     assert len(lines) == 1 and lines[0].startswith("warning: fit-3d (circular): t/R = 0.01575 outside 0.02-1")
     assert "plane strain less edge zones" in lines[0]                 # says how it extrapolated
     assert "FitRangeWarning" not in err and ".py:" not in err           # no Python source line
+
+
+@pytest.mark.filterwarnings("ignore::flexdyn.hinges.FitRangeWarning")
+@pytest.mark.parametrize("model", ["fit-plane-stress", "fit-plane-strain", "fit-3d"])
+@pytest.mark.parametrize("t, b", [(40e-6, 10e-3), (0.6e-3, 10e-3), (0.3e-3, 0.5e-3)])
+def test_a_fitted_hinge_s_compliance_matrix_stays_positive_definite(model, t, b):
+    # The fit scales the whole bending block with its C_thz,Mz. Replacing C_thz,Mz alone by a value stiffer than
+    # beam theory made the [y, theta] block indefinite (the wire-EDM neck: det -5.3e-4 with fit-3d), and the
+    # compliance hinge model a singular stiffness.
+    profile = make_profile("circular", R=2.54e-3, t=t)
+    fitted = compliance(profile, E=71.7e9, b=b, nu=0.33, model=model)
+    beam = compliance(profile, E=71.7e9, b=b, nu=0.33, model="quadrature")
+    assert np.linalg.eigvalsh(np.asarray(fitted.matrix, float)).min() > 0
+    ratio = float(fitted.C_thz_Mz / beam.C_thz_Mz)
+    assert float(fitted.C_thz_Fy / beam.C_thz_Fy) == pytest.approx(ratio, rel=1e-12)
+    assert float(fitted.C_x_Fx) == pytest.approx(float(beam.C_x_Fx), rel=1e-12)

@@ -458,11 +458,21 @@ def compliance(profile: Profile, E, b, nu=None, model: str = "quadrature",
             "C_thz_Mz": 12.0 / (E_in * b) * m["h3_0"],
         }
         if model in FIT_MODELS:
-            terms["C_thz_Mz"] = 1.0 / _fit(profile, model, E, b, nu_value, stacklevel=3)
+            # The fit corrects the bending compliance of the neck: all of it, so C_thz,Fy and the bending part
+            # of C_y,Fy scale with C_thz,Mz. Replacing C_thz,Mz alone by a stiffer value left the [y, theta]
+            # block indefinite (a wire-EDM neck at b/t 250: det -5.3e-4 with fit-3d, +4.0e-5 by quadrature), so
+            # the compliance hinge model found a singular stiffness.
+            scale = 1.0 / _fit(profile, model, E, b, nu_value, stacklevel=3) / terms["C_thz_Mz"]
+            terms["C_thz_Mz"] = terms["C_thz_Mz"] * scale
+            terms["C_thz_Fy"] = terms["C_thz_Fy"] * scale
+            terms["C_y_Fy"] = scale * 12.0 / (E_in * b) * m["h3_2"] + alpha / (G * b) * m["h1_0"]
             notes += fitted.range_notes(profile, nu_value, fitted.FIT_MODELS[model], b)
+            notes.append(f"{model} gives C_thz,Mz; C_thz,Fy = C_y,Mz and the bending part of C_y,Fy scale with it "
+                         "(the quadrature values times the fit's ratio to quadrature); C_x,Fx and the shear part "
+                         "of C_y,Fy from quadrature")
         elif model != "quadrature":
             terms["C_thz_Mz"] = _angular(profile, model, E_in, b)
-        if model != "quadrature":
+        if model not in FIT_MODELS and model != "quadrature":
             notes.append(f"{model} gives only C_thz,Mz; C_x,Fx, C_y,Fy and C_thz,Fy = C_y,Mz from quadrature")
     if modulus == "plane-stress":
         notes.append(f"modulus: plane stress, E = {_show(E, 'Pa')}")
