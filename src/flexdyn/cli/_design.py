@@ -46,7 +46,7 @@ def force_option():
 def scheduler_option():
     """``--scheduler tcp://HOST:8786``: a running dask scheduler instead of a local cluster."""
     return typer.Option(None, "--scheduler", help="A running dask scheduler, tcp://HOST:8786 (default: a local "
-                        "cluster, one worker process per core, or this process for a run under about 2 s).")
+                        "cluster, one worker process per core, or this process for a run under about 5 s of work).")
 
 
 def workers_option():

@@ -41,16 +41,17 @@ __all__ = ["IN_PROCESS_BUDGET", "PointResult", "chunk_size", "cluster", "estimat
 #: Per-point work of a PRB design below which points are grouped into chunks (s, measured: ~15 ms each).
 _PRB_POINTS_PER_CHUNK = 64
 
-#: Serial cost of one design by analysis (s), an upper estimate: PRB 3.8 ms measured (bench/sweep.py --only
-#: profile, docs/design.md), FE about 0.4 s at 2 elements across the neck (bench/sweep.py --only fem) and more at
-#: the default 4.
-_SERIAL_SECONDS = {"prb": 4e-3, "fem": 1.0}
+#: Serial cost of one design by analysis (s), an upper estimate: PRB 3.8 ms measured on a quiet machine
+#: (bench/sweep.py --only profile, docs/design.md; 15 ms at a load of 8 on 2 cores), FE 0.36 s at 2 elements
+#: across the neck (bench/sweep.py --only fem) and a few times that at the default 4.
+_SERIAL_SECONDS = {"prb": 4e-3, "fem": 2.0}
 
 #: Estimated serial time (s) up to which a run without an explicit cluster stays in this process. A local cluster
-#: costs its start (1.0 s on a quiet 2-core machine, 3.5 s on a loaded one: bench/sweep.py --only prb reports
-#: it), its workers' imports (about 1 s each, meanwhile) and its shutdown before it computes anything, and two
-#: workers can at best halve the rest: under 2 s of serial work it cannot finish first.
-IN_PROCESS_BUDGET = 2.0
+#: costs, before and after its designs, its start (1.0 s on a quiet 2-core machine, bench/sweep.py --only prb; 3.5 s
+#: loaded), its workers' imports (about 1 s, meanwhile) and its shutdown (about 0.5 s), and two workers at best
+#: halve the rest: under twice that cost, 5 s of serial work, it cannot finish first. (Measured at a load of 8.6:
+#: tolerance's 835 designs of --samples 64, 12.2 s in-process against 21.5 s on the local cluster.)
+IN_PROCESS_BUDGET = 5.0
 
 #: The environment of local worker processes: one BLAS/OpenMP thread each.
 _ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}

@@ -2,7 +2,7 @@
 
 :func:`sweep` makes the design points (:mod:`flexdyn.design.space`), runs them on dask.distributed
 (:mod:`flexdyn.design.engine`: a local cluster by default, or an existing scheduler; a run of under
-about 2 s of serial work in this process, where a cluster would take longer to start) and returns a
+about 5 s of serial work in this process, where a cluster would take longer to start) and returns a
 :class:`SweepResult`, one row per design with its parameters, its outputs and, for an invalid design, the reason
 (never an abort). With ``out`` the rows stream into partial results beside the folder as they finish, a rerun
 with the same arguments computes only the designs missing, and the folder is published complete at the end
@@ -247,7 +247,7 @@ def sweep(source, vary: Sequence[str | Vary], *, design: str = "grid", samples: 
         partial results beside it let a rerun resume.
     client : distributed.Client, optional
         The cluster to use (else one is made: of ``scheduler``, or local with ``workers`` processes; with none of
-        the three, a run whose designs take under about 2 s serially, :func:`flexdyn.design.engine.in_process`,
+        the three, a run whose designs take under about 5 s serially, :func:`flexdyn.design.engine.in_process`,
         runs in this process, through the code a worker runs).
     scheduler : str, optional
         Address of a running scheduler, ``tcp://HOST:8786``.
@@ -391,8 +391,8 @@ def _executed(missing: int, total: int, analysis: str, client, scheduler, worker
         return f"on a local cluster of {workers} workers (asked for), {missing} designs"
     estimate = engine.estimated_serial_time(missing, analysis)
     if engine.in_process(missing, analysis):
-        return (f"in-process, {missing} designs (about {estimate:.2g} s serially): a local cluster would take "
-                "longer to start")
+        return (f"in-process, {missing} designs (about {estimate:.2g} s serially): a local cluster's start and "
+                "shutdown would cost more than its workers save")
     return (f"on a local cluster, one worker per core, {missing} designs (about {estimate:.2g} s serially, over "
             f"the {engine.IN_PROCESS_BUDGET:g} s below which they run in-process)")
 
