@@ -67,6 +67,8 @@ def test_tolerance_counts_every_design_it_runs(capsys):
     assert result.designs == {"nominal": 1, "differences": 2, "monte_carlo": 8, "sobol": 24, "total": 35}
     assert set(seen) == {35} and result.to_dict()["designs"]["total"] == 35
     assert result.executed.startswith("in-process, 35 designs")
+    again = tolerance(EXAMPLE, [f"{NECK}=5 um"], samples=8, sobol_samples=8)
+    assert again.sobol == result.sobol   # the bootstrap confidence half-widths too (seed 0 is seeded)
     assert main(["tolerance", EXAMPLE, "--tol", f"{NECK}=5 um", "--samples", "8", "--sobol-samples", "8"]) == 0
     header = " ".join(capsys.readouterr().out.split())
     assert "35 designs (prb): 1 nominal, 2 central differences, 8 Monte-Carlo, 24 Sobol'" in header

@@ -400,7 +400,9 @@ def _sobol(plan: _Plan, table: np.ndarray, outputs: Sequence[str], seed: int) ->
     for j, out in enumerate(outputs):
         if np.ptp(y[:, j]) == 0:
             return None, f"{out} does not vary over the Sobol' designs"
-        si = sobol_analyze.analyze(plan.problem, y[:, j], calc_second_order=False, seed=seed)
+        # SALib seeds its bootstrap only for a seed that is true: seed + 1, so that the default seed 0 gives the
+        # same confidence half-widths on every run too
+        si = sobol_analyze.analyze(plan.problem, y[:, j], calc_second_order=False, seed=seed + 1)
         indices[out] = {name: {"S1": float(si["S1"][k]), "S1_conf": float(si["S1_conf"][k]),
                                "ST": float(si["ST"][k]), "ST_conf": float(si["ST_conf"][k])}
                         for k, name in enumerate(plan.problem["names"])}
