@@ -134,3 +134,19 @@ def test_a_start_that_cannot_be_judged_is_said():
     record = free_decay(120.0, 0.005, fs=FS, duration=1.0, noise=0.5, pre_trigger=0.1, seed=25)
     result = identify(record, onset_uncertainty=False)
     assert any("start cannot be judged" in w for w in result.warnings), result.warnings
+
+
+def test_a_term_damped_above_max_zeta_is_never_reported():
+    # the release fitted from inside its held part (start=0.0032 s) reported 3.07 Hz zeta 0.63 after the residual
+    # search and the pruning rounds; every term left in the fit is now held to MAX_ZETA before it is reported
+    from flexdyn.identify import IdentifiedMode
+    from flexdyn.identify.multi import _unphysical_hidden
+
+    modes = [IdentifiedMode(3.07, 0.633, 0.01, 0.006, 1.0, 0.0), IdentifiedMode(120.0, 0.005, 1e-3, 1e-5, 1.0, 0.0),
+             IdentifiedMode(50.0, -0.001, 1e-3, 1e-5, 0.1, 0.0)]
+    dropped = []
+    hidden = _unphysical_hidden(modes, np.zeros(3, dtype=bool), dropped)
+    assert hidden.tolist() == [True, False, True]
+    assert [d.frequency for d in dropped] == [3.07, 50.0] and str(MAX_ZETA) in dropped[0].reason
+    with pytest.raises(InputError, match="no decay"):
+        _unphysical_hidden(modes[:1], np.zeros(1, dtype=bool), [])

@@ -477,6 +477,7 @@ def _report(terms: _Terms, data: FitSamples, options: _Options, dropped, criteri
         dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
                                    "outside the band: fitted jointly as a nuisance mode, not reported",
                                    category="out-of-band fitted"))
+    is_nuisance = _unphysical_hidden(modes, is_nuisance, dropped)
     reported = _above_energy_share(modes, is_nuisance, y.size * data.dt, options.min_relative_energy, dropped)
     n_modes = options.n_modes
     criterion = (
@@ -485,6 +486,22 @@ def _report(terms: _Terms, data: FitSamples, options: _Options, dropped, criteri
     )
     return _Fit(tuple(reported), tuple(dropped), residual_std, noise_std, terms.offset, criterion, tuple(warnings),
                 {"iterations": terms.iterations}, terms=(terms.sigma, terms.omega, terms.is_nuisance))
+
+
+def _unphysical_hidden(modes, is_nuisance, dropped):
+    """``is_nuisance`` with every term that does not decay or is damped above :data:`~._fit.MAX_ZETA` hidden too
+    (fitted, listed in ``dropped``, not reported), whatever path left it in the fit (the last of the pruning
+    rounds is not screened again); refuse when no reported mode is left."""
+    hidden = is_nuisance.copy()
+    for k, m in enumerate(modes):
+        if not hidden[k] and not 0 < m.damping_ratio <= MAX_ZETA:
+            hidden[k] = True
+            dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
+                                       f"damping ratio not in (0, {MAX_ZETA}] after the fit: fitted, not reported"))
+    if hidden.all():
+        raise InputError(f"no decay: no decaying mode with a damping ratio up to {MAX_ZETA} after the fit: "
+                         f"{refusal_reasons(dropped)}")
+    return hidden
 
 
 def _order_rule(test: SignificanceTest) -> str:
