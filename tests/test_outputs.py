@@ -305,7 +305,10 @@ def test_sigint_while_writing_cleans_up_at_once(tmp_path):
     target = tmp_path / "out"
     assert run(target, "old", n=3).returncode == 0
     old = snapshot(target)
-    proc = start(target, "new", delay=0.05)
+    # 200 files at 0.05 s: the signal comes after the 10th, with 9.5 s to spare; with the default count a loaded
+    # machine (load 8, two test processes) descheduled this poll past the writer's last file, and the writer
+    # published before SIGINT arrived (no KeyboardInterrupt, the new folder)
+    proc = start(target, "new", delay=0.05, n=200)
     deadline = time.monotonic() + 30
     while len(list(tmp_path.glob(".out.flexdyn-*/new/*"))) < 10:
         assert time.monotonic() < deadline and proc.poll() is None
