@@ -158,7 +158,9 @@ def test_out_folder_has_the_figures_and_the_report_section(client, template, tmp
     result = sweep(EXAMPLE, [f"{t}=0.5 mm:0.7 mm:3"], outputs="f1", client=client, out=tmp_path / "figs")
     names = {p.name for p in (tmp_path / "figs").iterdir()}
     assert {"outputs.svg", "scatter_matrix.png", "report.md", "rows.parquet", "rows.csv", "sweep.json"} <= names
-    assert "| f1 (Hz) |" in (tmp_path / "figs" / "report.md").read_text()
+    report = (tmp_path / "figs" / "report.md").read_text()
+    assert "| f1 (Hz) |" in report
+    assert f"executed: {result.executed}" in report and "dask client" in result.executed  # the client given
     for kind in ("outputs", "matrix"):
         assert figure_problems(result.plot(kind), kind) == []
 

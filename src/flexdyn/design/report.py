@@ -45,7 +45,8 @@ def sweep_section(result) -> Section:
                      _shown(values[hi], result.units[out]), at[1]))
     table = Table("Outputs over the valid designs", ("output", "min", "at", "max", "at"), tuple(rows))
     summary = (f"{len(result.results)} designs ({result.design}) of {', '.join(result.parameters)} by "
-               f"{result.analysis}; {result.failed} invalid (the reason is in each row's error).",)
+               f"{result.analysis}; {result.failed} invalid (the reason is in each row's error).",
+               *((f"executed: {result.executed}",) if result.executed else ()))
     figures = (FigureSpec("outputs", "Each output against each parameter", lambda: result.plot("outputs")),
                FigureSpec("scatter_matrix", "Scatter matrix of parameters and outputs", lambda: result.plot("matrix")))
     return Section("sweep", f"Sweep of {result.source}", summary=summary, tables=(table,),
@@ -90,7 +91,8 @@ def tolerance_section(result) -> Section:
                           lambda: result.plot("histograms")),
                *(FigureSpec(f"tornado_{out}", f"First-order contributions to the std of {out}",
                             lambda out=out: result.plot("tornado", out)) for out in result.outputs))
-    return Section("tolerance", f"Tolerances of {result.source}", summary=(f"tolerances (SI): {tols}",),
+    executed = (f"executed: {result.executed}",) if result.executed else ()
+    return Section("tolerance", f"Tolerances of {result.source}", summary=(f"tolerances (SI): {tols}", *executed),
                    tables=(stats, sens), data=result.to_dict(), figures=figures, result=result)
 
 
