@@ -150,3 +150,20 @@ def test_a_term_damped_above_max_zeta_is_never_reported():
     assert [d.frequency for d in dropped] == [3.07, 50.0] and str(MAX_ZETA) in dropped[0].reason
     with pytest.raises(InputError, match="no decay"):
         _unphysical_hidden(modes[:1], np.zeros(1, dtype=bool), [])
+
+
+def test_the_command_takes_the_onset_with_its_unit(tmp_path, capsys):
+    import json
+
+    from flexdyn.cli import main
+
+    record, _, _ = _released(0.005, 0.1, seed=3)
+    path = tmp_path / "release.csv"
+    np.savetxt(path, np.column_stack([np.arange(record.signal.size) * record.dt, record.signal]), delimiter=",",
+               header="time [s],displacement [m]", comments="")
+    assert main(["damping", str(path), "--start", "100 ms", "--json"]) == 0
+    (found,) = json.loads(capsys.readouterr().out)["records"][0]["modes"]
+    # the release's truth, 120 Hz at zeta 0.005: within 3 std as everywhere above
+    assert abs(found["damping_ratio"] - 0.005) < 3 * found["damping_ratio_std"]
+    assert main(["damping", str(path), "--start", "5 s"]) == 2
+    assert "--start 5 s is outside the record" in capsys.readouterr().err

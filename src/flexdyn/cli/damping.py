@@ -30,7 +30,7 @@ _HELP = (
 
 #: The flag of each Python parameter of the identification API that this command takes.
 _FLAGS = {"band": "--band", "channel": "--channel", "fs": "--fs", "interval": "--interval", "method": "--method",
-          "modes": "--modes", "quantity": "--quantity"}
+          "modes": "--modes", "quantity": "--quantity", "start": "--start"}
 
 #: The hint for command-line users some API messages end with: dropped once the flag replaces the parameter.
 _CLI_HINT = re.compile(r" \(on the command line: [^)]*\)")
@@ -82,6 +82,15 @@ def _parse_modes(text: str | None) -> int | None:
         return int(text)
     except ValueError:
         raise InputError(f"--modes {text!r}: must be a whole number of modes, e.g. --modes 2") from None
+
+
+def _parse_start(text: str | None) -> float | None:
+    """--start as seconds: a time with its unit ('0.1 s', '100 ms') or a bare number of seconds."""
+    if text is None:
+        return None
+    from ..units import to_si
+
+    return float(to_si(text, "s", name="--start"))
 
 
 def _split_after(tokens: list[str]) -> tuple[list[str], list[str]]:
@@ -259,6 +268,9 @@ def damping(
                                              "hilbert|half-power")] = "auto",
     band: Annotated[str | None, typer.Option(help="frequency band LO:HI in Hz")] = None,
     modes: Annotated[str | None, typer.Option(help="number of modes (default: automatic, BIC)")] = None,
+    start: Annotated[str | None, typer.Option(
+        "--start", metavar="TIME", help="onset of the free decay (the release or impact), from each record's first "
+        "sample, e.g. '0.1 s' (default: found from the force or the response)")] = None,
     fs: Annotated[str | None, typer.Option(help="sampling rate when the file has no time column")] = None,
     quantity: Annotated[str | None, typer.Option(help="acceleration|velocity|displacement")] = None,
     interval: Annotated[str, typer.Option(help="before/after interval: welch|bootstrap")] = "welch",
@@ -284,7 +296,7 @@ def damping(
             else:
                 before, after = _file_records(before_files, after_files, channel, fs, quantity)
             study = damping_study(before, after, method=method, band=band_hz, modes=_parse_modes(modes),
-                                  interval=interval, progress=clock)
+                                  start=_parse_start(start), interval=interval, progress=clock)
         except InputError as error:
             raise _with_flags(error) from None
         if out is not None:

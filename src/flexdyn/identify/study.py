@@ -179,6 +179,7 @@ def damping_study(
     method: str = "auto",
     band: tuple[float, float] | None = None,
     modes: int | None = None,
+    start: float | None = None,
     interval: str = "welch",
     progress: Callable[[str], None] | None = None,
 ) -> DampingStudy:
@@ -197,6 +198,9 @@ def damping_study(
         Frequency band ``(lo, hi)`` in Hz: only modes in it are identified and reported.
     modes : int, optional
         Number of modes to fit (default: chosen by the BIC).
+    start : float, optional
+        Onset of each record's free decay (the release or impact), s from its first sample (see
+        :func:`~.core.identify`); default: found from the force channel or the response.
     interval : str
         Interval of the before/after damping ratio ratio: ``welch`` (delta method, Welch-Satterthwaite) or
         ``bootstrap`` (records resampled).
@@ -230,7 +234,7 @@ def damping_study(
         raise InputError(f"interval={interval!r}: must be 'welch' or 'bootstrap'", parameter="interval")
     _refuse_duplicates(before, "")
     _refuse_duplicates(after, " (after)")
-    options = {"method": method, "band": band, "modes": modes}
+    options = {"method": method, "band": band, "modes": modes, "start": start}
     say = progress or (lambda stage: None)
 
     def identified(records, side):
