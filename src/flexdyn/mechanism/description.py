@@ -512,7 +512,7 @@ def _allowed(path: EntryPath, node: dict) -> list[str]:
             if isinstance(part, int):
                 continue
             found = getattr(model, "model_fields", {}).get(part)
-            model = None if found is None else _entry_model(found.annotation)
+            model = None if found is None else schema._entry_model(found.annotation)
             if model is None:
                 break
         if model is not None:
@@ -520,18 +520,6 @@ def _allowed(path: EntryPath, node: dict) -> list[str]:
     return list(dict.fromkeys(keys))
 
 
-def _entry_model(annotation: Any):
-    import typing
-
-    from pydantic import BaseModel
-
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _entry_model(arg)
-        if found is not None:
-            return found
-    return None
 
 
 def _number(value: Any) -> float | None:
