@@ -27,9 +27,12 @@ from flexdyn.outputs import MARKER, check_target, output_folder
 
 # A run in a child process: N files written slowly into output_folder(TARGET), each "TAG i". HOOK "K:before" or
 # "K:after" sends SIGKILL to itself just before or after the K-th rename of the publication; "fail" raises in the
-# block; "-" does neither.
+# block; "-" does neither. Ctrl-C raises KeyboardInterrupt in it, as in a program started from a terminal, whatever
+# the suite inherited: a shell that runs it in the background without job control starts it with SIGINT ignored,
+# which Python then keeps, and the writer would have finished as if never interrupted.
 WRITER = r"""
 import os, signal, sys, time
+signal.signal(signal.SIGINT, signal.default_int_handler)
 target, n, delay, tag, hook = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), sys.argv[4], sys.argv[5]
 if ":" in hook:
     k, when = hook.split(":")
@@ -305,10 +308,7 @@ def test_sigint_while_writing_cleans_up_at_once(tmp_path):
     target = tmp_path / "out"
     assert run(target, "old", n=3).returncode == 0
     old = snapshot(target)
-    # 200 files at 0.05 s: the signal comes after the 10th, with 9.5 s to spare; with the default count a loaded
-    # machine (load 8, two test processes) descheduled this poll past the writer's last file, and the writer
-    # published before SIGINT arrived (no KeyboardInterrupt, the new folder)
-    proc = start(target, "new", delay=0.05, n=200)
+    proc = start(target, "new", delay=0.05)
     deadline = time.monotonic() + 30
     while len(list(tmp_path.glob(".out.flexdyn-*/new/*"))) < 10:
         assert time.monotonic() < deadline and proc.poll() is None
