@@ -137,3 +137,16 @@ def test_peak_hinge_stress_of_a_step_and_its_warnings(force, warned):
     data = json.loads(json.dumps(run.to_dict()))
     assert data["hinge_stresses"]["linear"]["A1"] == pytest.approx(2 * force * SIGMA_PER_N, rel=2e-4)
     assert data["stress_limits"]["allowable"] == YIELD / 2
+
+
+def test_the_command_takes_the_safety_factor_and_refuses_one_below_1(capsys):
+    # a 2 N step: 2 x 2 N x 40.25 MPa/N = 161 MPa, under yield / 2 (251.5 MPa) and over yield / 4 (125.75 MPa)
+    for factor, warns in (("2", False), ("4", True)):
+        assert main(["simulate", str(SINGLE), "--excite", "step:edge:2 N", "--safety-factor", factor, "--json"]) == 0
+        data = json.loads(capsys.readouterr().out)
+        assert data["stress_limits"] == {"yield": YIELD, "allowable": YIELD / float(factor),
+                                         "safety_factor": float(factor)}
+        assert any("above the allowable" in w for w in data["warnings"]) is warns
+    for bad in ("0.5", "nan"):
+        assert main(["simulate", str(SINGLE), "--excite", "step:edge:2 N", "--safety-factor", bad]) == 2
+        assert f"--safety-factor {bad}: must be a finite number >= 1" in capsys.readouterr().err

@@ -32,7 +32,8 @@ from .analyze import check_hinge_model
 __all__ = ["parse_excitation", "read_signal", "register", "simulate"]
 
 #: How ``simulate_ports`` names its parameters here.
-_FLAGS = {"duration": "--duration", "samples": "--samples", "hinge_model": "--hinge-model"}
+_FLAGS = {"duration": "--duration", "samples": "--samples", "hinge_model": "--hinge-model",
+          "safety_factor": "--safety-factor"}
 
 _KINDS = {"step": 1, "pulse": 2, "harmonic": 2, "initial-displacement": 1, "initial-velocity": 1, "file": 1}
 
@@ -113,6 +114,8 @@ def simulate(
     hinge_model: str = typer.Option(None, "--hinge-model", help="prb, compliance, or flexdyn's FE of each hinge "
                                     "(fe-plane-stress, fe-plane-strain, fe-3d); default: the file's."),
     nonlinear: bool = typer.Option(False, "--nonlinear", help="Also run the large-rotation PRB simulation."),
+    safety_factor: float = typer.Option(2.0, "--safety-factor", help="Allowable stress = yield / this, for the "
+                                        "warning on the peak hinge stress."),
     out: Path = typer.Option(None, "--out", help="Folder for response.csv and figures of x, v, a."),
     json_output: bool = typer.Option(False, "--json", help="Print the summary as JSON."),
     set_: list[str] = set_option(),
@@ -137,8 +140,8 @@ def simulate(
         model = prb.build(mech, hinge_model=hinge_model)
         excitations = [parse_excitation(s, model.port_units) for s in excite]
         result = simulate_ports(model, excitations, _duration(duration), samples, nonlinear=nonlinear,
-                                hinge_model=hinge_model, names=_FLAGS, labels=[f"--excite {s!r}" for s in excite],
-                                progress=clock)
+                                hinge_model=hinge_model, safety_factor=safety_factor, names=_FLAGS,
+                                labels=[f"--excite {s!r}" for s in excite], progress=clock)
         data = result.to_dict()
         if out is not None:
             clock("files (CSV, figures)")

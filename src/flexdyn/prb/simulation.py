@@ -400,6 +400,10 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     excitations = tuple(excitations)
     labels = labels if labels is not None else [f"excitations[{k}]" for k in range(len(excitations))]
     total = _check(model, excitations, duration, samples, names, labels)
+    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
+        flag = (names or {}).get("safety_factor", "safety_factor =")
+        raise InputError(f"{flag} {safety_factor:g}: must be a finite number >= 1 (allowable stress = yield strength "
+                         "/ safety factor)", parameter="safety_factor")
     t = np.linspace(0.0, total, samples)
     warnings = _sampling_warnings(model, excitations, total, samples, names)
     if hinge_model is not None and model.hinge_model == "lumped":
