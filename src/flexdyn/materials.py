@@ -11,12 +11,13 @@ Examples
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from .errors import InputError
 from .units import to_si
 
-__all__ = ["PRESETS", "Material", "material"]
+__all__ = ["PRESETS", "Material", "check_safety_factor", "material"]
 
 
 @dataclass(frozen=True)
@@ -212,3 +213,35 @@ def material(name: str, *, field: str = "material", other: str = "give its E, nu
                          f"another alloy {other}", parameter="name")
     raise InputError(f"{field} = {name!r} is not a preset; presets are: {', '.join(PRESETS)}; for another "
                      f"material {other}", parameter="name")
+
+
+def check_safety_factor(safety_factor: float, flag: str | None = None) -> float:
+    """The safety factor of an allowable stress (yield strength / safety factor), refused unless finite and >= 1.
+
+    Parameters
+    ----------
+    safety_factor : float
+        The factor (1).
+    flag : str, optional
+        How the caller names it (the command line: ``"--safety-factor"``); default the parameter's name.
+
+    Returns
+    -------
+    float
+        ``safety_factor``.
+
+    Raises
+    ------
+    InputError
+        Naming the value and the rule.
+
+    Examples
+    --------
+    >>> check_safety_factor(2.0)
+    2.0
+    """
+    if not (math.isfinite(safety_factor) and safety_factor >= 1.0):
+        said = f"{flag} {safety_factor:g}:" if flag else f"safety factor = {safety_factor:g},"
+        raise InputError(f"{said} must be a finite number >= 1 (allowable stress = yield strength / safety factor)",
+                         parameter="safety_factor")
+    return float(safety_factor)

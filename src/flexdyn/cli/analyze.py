@@ -13,6 +13,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from ..errors import InputError
+from ..materials import check_safety_factor
 from ..outputs import check_target
 from ..units import format_number, format_share
 from ._common import console, load_mechanism, print_json, set_option
@@ -212,9 +213,7 @@ def analyze(
     """PRB analysis: degrees of freedom, natural frequencies, K_eq and J_eq with breakdown, statics."""
 
     check_hinge_model(hinge_model)
-    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
-        raise InputError(f"--safety-factor {safety_factor:g}: must be a finite number >= 1 (allowable stress = "
-                         "yield strength / safety factor)")
+    check_safety_factor(safety_factor, "--safety-factor")
     check_target(out, "--out")  # before the work, not after
     with stage_clock(json_output) as clock:
         clock(f"load {file}")

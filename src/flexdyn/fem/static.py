@@ -30,7 +30,7 @@ from scipy.spatial import cKDTree
 from ..errors import InputError, lookup
 from ..hinges import stress_concentration
 from ..hinges.strength import peak_stress
-from ..materials import Material
+from ..materials import Material, check_safety_factor
 from ..mechanism.model import Body, Hinge, Mechanism
 from ..results import StaticResult
 from .assembly import FEModel, build
@@ -153,9 +153,7 @@ def static(model: FEModel, input_port: str | None = None, force: float = 1.0, sa
     mech = model.mesh.mechanism
     if mech is None or not mech.ports:
         raise InputError("static FE analysis: the description has no port to load", parameter="model")
-    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
-        raise InputError(f"safety factor = {safety_factor:g}, must be a finite number >= 1 (allowable stress = "
-                         "yield strength / safety factor)", parameter="safety_factor")
+    check_safety_factor(safety_factor)
     gs = {p.name: model.port_vector(p.name) for p in mech.ports}
     if input_port is None:
         input_port = "input" if "input" in gs else next(iter(gs))

@@ -46,7 +46,6 @@ import functools
 import math
 import re
 import tomllib
-import typing
 from collections.abc import Callable, Mapping
 from dataclasses import replace
 from pathlib import Path
@@ -612,23 +611,13 @@ def _entry_label(kind: str, index: int, data: Mapping) -> str:
     return f"{kind} #{index + 1}"
 
 
-def _model_class(annotation) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _model_class(arg)
-        if found is not None:
-            return found
-    return None
-
-
 def _allowed_keys(loc: tuple) -> list[str]:
     model: type[BaseModel] | None = schema.Document
     for part in loc:
         if isinstance(part, int) or model is None:
             continue
         field = model.model_fields.get(part)
-        model = None if field is None else _model_class(field.annotation)
+        model = None if field is None else schema._entry_model(field.annotation)
     return list(model.model_fields) if model is not None else []
 
 

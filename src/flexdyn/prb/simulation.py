@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..materials import check_safety_factor
 
 __all__ = ["MAX_SAMPLES", "PortSimulation", "check_samples", "default_duration", "peak_hinge_stresses",
            "simulate_ports"]
@@ -400,10 +401,7 @@ def simulate_ports(model, excitations, duration: float | None = None, samples: i
     excitations = tuple(excitations)
     labels = labels if labels is not None else [f"excitations[{k}]" for k in range(len(excitations))]
     total = _check(model, excitations, duration, samples, names, labels)
-    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
-        flag = (names or {}).get("safety_factor", "safety_factor =")
-        raise InputError(f"{flag} {safety_factor:g}: must be a finite number >= 1 (allowable stress = yield strength "
-                         "/ safety factor)", parameter="safety_factor")
+    check_safety_factor(safety_factor, (names or {}).get("safety_factor"))
     t = np.linspace(0.0, total, samples)
     warnings = _sampling_warnings(model, excitations, total, samples, names)
     if hinge_model is not None and model.hinge_model == "lumped":

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..materials import check_safety_factor
 from ..results import StaticResult
 from .strength import hinge_stress
 
@@ -84,7 +85,7 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
     >>> round(st.stroke["output"] * 1e6, 1)      # um at the output before a hinge reaches yield / 2
     231.5
     """
-    _check_safety_factor(safety_factor)
+    check_safety_factor(safety_factor)
     input_port = _input_port(model, input_port)
     compliance = _Compliance.of(model)
     q = _deflection(model, compliance, input_port, force, loads)
@@ -105,12 +106,6 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
                                  "allowable_rotation": _allowable_rotations(model, allowable),
                                  "hinge_forces": internal},
                         deflection=q, source_model=model)
-
-
-def _check_safety_factor(safety_factor: float) -> None:
-    if not (np.isfinite(safety_factor) and safety_factor >= 1.0):
-        raise InputError(f"safety factor = {safety_factor:g}, must be a finite number >= 1 (allowable stress = "
-                         "yield strength / safety factor)", parameter="safety_factor")
 
 
 def _input_port(model, input_port: str | None) -> str:
