@@ -304,6 +304,45 @@ def test_work_folders_of_dead_runs_are_removed_by_the_next_run_into_the_parent(t
     assert leftovers(tmp_path, keep={elsewhere.name, lookalike.name}) == []
 
 
+def test_a_work_folder_left_half_removed_is_removed_by_the_next_run_into_its_folder(tmp_path):
+    # a run SIGKILLed while removing its work folder, or while naming its owner, leaves one whose owner file is
+    # gone or empty (seen once in the random-kill test above, before the owner file was removed last); the next
+    # run into DIR holds DIR's lock, so that run is over: the folder goes, but not a file flexdyn never makes
+    target = tmp_path / "out"
+    assert run(target, "first", n=3).returncode == 0
+    half = tmp_path / ".out.flexdyn-abcd1234"
+    (half / "old").mkdir(parents=True)
+    (half / "old" / "f000.txt").write_text("first 0")
+    empty_owner = tmp_path / ".out.flexdyn-efgh5678"
+    empty_owner.mkdir()
+    (empty_owner / "owner.json").write_text("")
+    lookalike = tmp_path / ".out.flexdyn-ijkl9012"
+    lookalike.mkdir()
+    (lookalike / "keep.txt").write_text("the user's")
+    assert run(target, "next", n=3).returncode == 0
+    assert is_complete(snapshot(target), "next", n=3)
+    assert leftovers(tmp_path) == [lookalike.name] and (lookalike / "keep.txt").read_text() == "the user's"
+
+
+def test_a_work_folder_names_its_owner_until_the_rest_of_it_is_removed(tmp_path, monkeypatch):
+    # the order that makes the test above rare: the owner file goes after new and old, so a kill between two
+    # removals leaves a folder that still names its (dead) owner
+    target = tmp_path / "out"
+    with output_folder(target) as staging:
+        (staging / "a.txt").write_text("first")
+    owner_seen, rmtree = [], outputs.shutil.rmtree
+
+    def watched(path, *args, **kwargs):
+        owner_seen.append((Path(path).parent / "owner.json").exists())
+        return rmtree(path, *args, **kwargs)
+
+    monkeypatch.setattr(outputs.shutil, "rmtree", watched)
+    with output_folder(target) as staging:
+        (staging / "b.txt").write_text("second")
+    assert owner_seen and all(owner_seen)
+    assert leftovers(tmp_path) == [] and (target / "b.txt").read_text() == "second"
+
+
 def test_sigint_while_writing_cleans_up_at_once(tmp_path):
     target = tmp_path / "out"
     assert run(target, "old", n=3).returncode == 0

@@ -198,7 +198,7 @@ def output_folder(target: str | os.PathLike, option: str | None = None, *,
         with _signals_deferred():
             if work is not None:
                 _put_back(work, resolved)
-                shutil.rmtree(work, ignore_errors=True)
+                _remove_work(work)
             _release(resolved)
 
 
@@ -622,18 +622,32 @@ def _remove_stale(target: Path) -> None:
         if match is None:
             continue
         work, owner = Path(entry.path), _read_owner(Path(entry.path))
-        if owner is None:  # killed between making it and naming its owner: still empty
+        if owner is None:  # killed while naming its owner: only DIR's lock tells its run is over
             if match["target"] == target.name and locked:
-                with contextlib.suppress(OSError):
-                    os.rmdir(work)
+                _put_back(work, target)
+                _remove_work(work)  # what flexdyn makes there; anything else (a user's folder) stays
             continue
         if owner.get("target") != match["target"]:
             continue
         if match["target"] == target.name and (locked or _ended(owner)):
             _put_back(work, target)
-            shutil.rmtree(work, ignore_errors=True)
+            _remove_work(work)
         elif _ended(owner) and not (work / "old").exists():
-            shutil.rmtree(work, ignore_errors=True)  # another folder's; one with a DIR left out waits for its run
+            _remove_work(work)  # another folder's; one with a DIR left out waits for its run
+
+
+def _remove_work(work: Path) -> None:
+    """Remove a work folder: its ``new`` and ``old``, then its owner file, then itself (when nothing else is in it).
+
+    The owner file goes last, so a run killed half-way through leaves a work folder that still names its owner
+    and that the next run removes.
+    """
+    for name in ("new", "old"):
+        shutil.rmtree(work / name, ignore_errors=True)
+    with contextlib.suppress(OSError):
+        os.unlink(work / _OWNER)
+    with contextlib.suppress(OSError):
+        os.rmdir(work)
 
 
 def _put_back(work: Path, target: Path) -> None:
