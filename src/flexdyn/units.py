@@ -154,11 +154,48 @@ def _scalar_to_si(value: Any, unit: pint.Unit, name: str, shown: str) -> float:
                 f"expected {_describe(unit.dimensionality)} ({example})"
             )
         try:
-            converted = quantity.to(unit).magnitude
+            converted = quantity.to(unit).magnitude * _cycle_factor(quantity, unit, name, value)
         except OverflowError:  # an exact integer times the unit's factor
             converted = math.inf
         magnitude = _float(converted, value, name)
     return _finite(magnitude, value, name)
+
+
+@functools.lru_cache(maxsize=256)
+def _angle_exponents(units: Any) -> tuple[int, int]:
+    """(hertz, angle) exponents of pint ``units``: how many times they hold a hertz (or kHz, MHz) and the power of
+    the angle they carry, a hertz counting as one cycle per second.
+
+    pint's hertz is 1/s and its radian dimensionless (a cycle, turn or revolution is 2 pi rad), so pint alone
+    converts "30 rad/s" to 30 Hz and "60 rpm" to 6.28 Hz. The radian stays a root unit of pint's registry (its
+    ``get_root_units`` keeps it), which is how the angle is told apart here, and the hertz is found by name among
+    the units as written.
+    """
+    ureg = registry()
+    hertz = 0
+    for name, power in units._units.items():
+        if any(parsed[1] == "hertz" for parsed in ureg.parse_unit_name(name)):
+            hertz += power
+    radian = ureg.get_root_units(units)[1]._units.get("radian", 0)
+    return round(hertz), round(radian + hertz)
+
+
+def _cycle_factor(quantity: Any, unit: Any, name: str, value: Any) -> float:
+    """The factor pint's conversion of ``quantity`` to ``unit`` misses when one of them is a frequency in hertz and
+    the other carries an angle: 1 Hz is one cycle per second, 2 pi rad/s (1 rpm = 1/60 Hz, 1 Hz = 2 pi rad/s).
+
+    A value without an angle ("30 /s") converts as pint has it, and so does any conversion without a hertz on
+    either side (rad/s to deg/s). A value whose angle has another power than the unit's ("1 rad Hz" for a
+    frequency) is refused.
+    """
+    value_hertz, value_angle = _angle_exponents(quantity.units)
+    unit_hertz, unit_angle = _angle_exponents(unit)
+    if not (value_hertz or unit_hertz) or value_angle == 0 or unit_angle == 0:
+        return 1.0
+    if value_angle != unit_angle:
+        raise InputError(f"{name} = {value!r} carries an angle to the power {value_angle}, and {unit:~} to the power "
+                         f"{unit_angle} (a hertz is one cycle, 2 pi rad, per second): write it in {unit:~}")
+    return (2.0 * math.pi) ** (value_hertz - unit_hertz)
 
 
 def _float(number: Any, value: Any, name: str) -> float:
@@ -207,10 +244,18 @@ def to_si(value: Any, unit: str, *, name: str = "value") -> float | np.ndarray:
     InputError
         Wrong dimension, unparseable text, or a value that is not finite.
 
+    Notes
+    -----
+    A hertz is one cycle per second: a frequency written with an angle converts by 2 pi rad per cycle
+    ("60 rpm" and "6.283 rad/s" are 1 Hz, "1 turn/s" and "1 cycle/s" are 1 Hz), and an angular rate written in
+    hertz likewise ("1 Hz" is 6.283 rad/s). pint alone reads a hertz as 1/s and a radian as the number 1.
+
     Examples
     --------
     >>> to_si("4.7 mm", "m"), to_si(["1 mm", 2e-3], "m")
     (0.0047, array([0.001, 0.002]))
+    >>> to_si("60 rpm", "Hz"), round(to_si("30 rad/s", "Hz"), 4), to_si("30 cycle/s", "Hz")
+    (1.0, 4.7746, 30.0)
     """
     target = registry().Unit(unit.replace("^", "**")) if unit else registry().dimensionless
     if isinstance(value, list | tuple | np.ndarray):
