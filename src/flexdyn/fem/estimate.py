@@ -154,6 +154,11 @@ def _inside_moving(mech: Mechanism, zones, xy: np.ndarray) -> np.ndarray:
     return inside
 
 
+def _grid_cells(extent: np.ndarray, s: float) -> float:
+    """Cells of side ``s`` (m) of the grid over a bounding box of sides ``extent`` (m)."""
+    return float(np.prod(np.ceil(extent / s) + 1))
+
+
 def _integrals(mech: Mechanism, zones, n_across, body_size, grading, thickness) -> tuple[float, float]:
     """The integrals of h^-2 dA and of h^-2 max(b/h, 1) dA over the moving part (b the plate thickness).
 
@@ -164,7 +169,9 @@ def _integrals(mech: Mechanism, zones, n_across, body_size, grading, thickness) 
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     side = float(max(hi - lo)) or body_size
     s = side
-    while s > body_size:
+    # the starting grid: cells of at most the body size, or as many as _MAX_CELLS allows (a body size far below
+    # the part's, 1 um on a 70 mm lever, would ask for 1e10 cells: coarser cells still sum area / h^2)
+    while s > body_size and _grid_cells(hi - lo, s / 2) <= _MAX_CELLS:
         s /= 2
     nx, ny = (np.ceil((hi - lo) / s) + 1).astype(int)
     gx, gy = np.meshgrid(lo[0] + s * (np.arange(nx) + 0.5), lo[1] + s * (np.arange(ny) + 0.5))

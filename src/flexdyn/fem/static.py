@@ -34,7 +34,7 @@ from ..materials import Material, check_safety_factor
 from ..mechanism.model import Body, Hinge, Mechanism
 from ..results import StaticResult
 from .assembly import FEModel, build
-from .energy import element_fields, stress_tensor
+from .energy import _part_geometry, _reference_nodes, _skfem_setup, element_fields, stress_tensor
 from .geometry import hinge_zone, local_coordinates
 from .mesh import FEMesh, mesh
 from .modal import factorize
@@ -228,8 +228,9 @@ def _assumptions(model: FEModel, input_port: str, force: float, safety_factor: f
                    "hinge rotation: relative best-fit rotation of the cuts at the ends of the hinge zone (neck plus "
                    "end strips)",
                    f"hinge stress: the largest von Mises stress in the hinge zone under {force:g} N at "
-                   f"{input_port}, at the elements' nodes (no smoothing); closed form beside it from the FE "
-                   "section forces at the thinnest section")
+                   f"{input_port}, at the elements' nodes (extrapolated from each element's quadrature points with its "
+                   "own shape functions, least squares, no averaging between elements); closed form beside it "
+                   "from the FE section forces at the thinnest section")
     singular = [f"'{h}'" for h, v in neck.items() if v["singular"]]
     if singular:
         assumptions += (f"hinge{'s' if len(singular) > 1 else ''} {', '.join(singular)}: a leaf meets its bodies "
@@ -284,7 +285,14 @@ def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, An
     farther than the neck thickness from a held node (the end strips, and the notch ends next to a clamped body,
     meet held nodes along a straight cut, where the FE field has corner peaks that belong to the clamp model, not
     to the hinge; a leaf's root corners next to the ground are left out for the same reason). They are evaluated
-    at the nodes of every element (the peak of a notch is on its surface, which quadrature points do not reach);
+    at the nodes of every element (the peak of a notch is on its surface, which quadrature points do not reach),
+    extrapolated from the element's quadrature points with its own shape functions (least squares; a linear field
+    where it has fewer points than nodes, the 4-point tetrahedra), as CalculiX extrapolates its integration-point
+    stresses. This is exact for a straight-sided quadratic element (its stress is linear) and bounded where a
+    curved element's mapping degenerates at a node: a circular or corner-filleted notch meets the cut that ends
+    its zone tangentially, leaving an element with a zero angle at the tangent point, where the displacement
+    gradient evaluated at the node itself gave 27 MPa at 4 elements across the neck of a lever whose neck peak is
+    12 MPa (bench/fem_neck_stress.py);
     the section forces are the averages over a slice one neck thickness long centred on the thinnest section (N
     and V are constant along an unloaded neck and M linear, so the average is the value at the centre).
     ``singular``: the peak is at a sharp re-entrant corner, where a leaf meets a body taller than it is thick;
@@ -351,8 +359,7 @@ def _peak_stresses(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, zo
     """The largest von Mises and in-plane principal stress (Pa) at the nodes of ``elements`` over the notch,
     farther than the neck thickness from a held node, and where the von Mises peak is (m)."""
     peak, normal, where = 0.0, 0.0, np.zeros(model.dim)
-    for _, _, grad, _, x in element_fields(model, u_nodal, elements, at="nodes"):
-        sigma = stress_tensor(model, grad)
+    for sigma, x in _nodal_stresses(model, u_nodal, elements):
         flat = x.reshape(-1, x.shape[-1])
         in_neck = np.abs(local_coordinates(zone, flat)[:, 0]) <= zone.length / 2 * (1 + 1e-9)
         if held is not None:
@@ -365,6 +372,33 @@ def _peak_stresses(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, zo
         principal = np.abs(np.linalg.eigvalsh(in_plane)).max(axis=-1)
         normal = max(normal, float(np.max(np.where(in_neck.reshape(vm_shape), principal, 0.0))))
     return peak, normal, where
+
+
+def _nodal_stresses(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray):
+    """Stress tensors (e, a, 3, 3), Pa, at the nodes x (e, a, dim), m, of every element, chunk by chunk:
+    extrapolated from the quadrature points (see :func:`neck_stresses`)."""
+    fmesh = model.mesh
+    intorder = model.details.get("intorder", 4 if fmesh.dim == 2 else 2)
+    for part, _, grad, _, _ in element_fields(model, u_nodal, elements):
+        shapes = _part_geometry(fmesh, part, "quadrature", intorder)[0][:, 0, :].T  # (q, a): reference, any element
+        if shapes.shape[0] >= shapes.shape[1]:  # the element's own shape functions, least squares
+            extrapolate = np.linalg.pinv(shapes)  # (a, q)
+        else:  # fewer points than nodes (4-point tetrahedra): linear in the reference coordinates
+            extrapolate = _linear_extrapolation(fmesh, intorder)
+        xn = fmesh.nodes[fmesh.cells[part]]
+        yield np.einsum("aq,eqij->eaij", extrapolate, stress_tensor(model, grad)), xn
+
+
+def _linear_extrapolation(fmesh: FEMesh, intorder: int) -> np.ndarray:
+    """(a, q): the values at the element's nodes of the least-squares linear field (reference coordinates) through
+    values at its quadrature points."""
+    from skfem.quadrature import get_quadrature
+
+    smesh, element, dofs = _skfem_setup(fmesh)
+    points = get_quadrature(element.refdom, intorder)[0]  # (dim, q), the rule element_fields uses
+    nodes = _reference_nodes(smesh, element, dofs, fmesh.cells.shape[1], fmesh.dim)
+    fit = np.vstack([np.ones(points.shape[1]), points]).T
+    return np.vstack([np.ones(nodes.shape[1]), nodes]).T @ np.linalg.pinv(fit)
 
 
 def _section_forces(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, zone) -> tuple[float, float, float]:
