@@ -17,11 +17,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import InputError
 from .assembly import build
 from .equivalent import equivalent
 from .modal import modal
 from .static import static
+from .validity import WARN_ABOVE, compliance_warnings, neck_warning
 
 __all__ = ["OUT_OF_PLANE_BELOW", "WARN_ABOVE", "PRBAnalysis", "analyze", "model_warnings"]
 
@@ -135,29 +135,30 @@ def analyze(mech, hinge_model: str | None = None, safety_factor: float = 2.0, *,
                            "model was used")
     real_ports = [p for p in model.ports if model.port_units[p] == "m"]
     modes = modal(model)
-    return PRBAnalysis(model, modes, equivalent(model) if model.dof == 1 else None,
-                       static(model, safety_factor=safety_factor) if real_ports else None, tuple(assumptions),
-                       model_warnings(model, modes, names))
+    statics = static(model, safety_factor=safety_factor) if real_ports else None
+    return PRBAnalysis(model, modes, equivalent(model) if model.dof == 1 else None, statics, tuple(assumptions),
+                       model_warnings(model, modes, names, statics=statics, safety_factor=safety_factor))
 
 
-#: Beyond this relative difference a warning says the PRB's hinge stiffness or its revolute joints are off.
-WARN_ABOVE = 0.05
-
-
-def model_warnings(model, modes, names: dict[str, str] | None = None) -> tuple[str, ...]:
+def model_warnings(model, modes, names: dict[str, str] | None = None, *, statics=None,
+                   safety_factor: float = 2.0) -> tuple[str, ...]:
     """Where the revolute PRB's assumptions are measurably off for this mechanism, each by more than 5 %.
 
-    Two checks, each against a model flexdyn has at hand: (1) every profiled hinge's beam-theory stiffness
-    against flexdyn's fit to its plane-stress FE (:mod:`flexdyn.hinges.fitted`; inside the fit's range), which
-    finds stubby necks (t/R near 1, short leaves) where beam theory is too stiff; (2) the first frequency
-    against the PRB with each hinge's full compliance (hinge model "compliance"), which finds mechanisms where
-    the hinges' axial and shear compliance matter (a stiff actuator or spring in series with the hinges). And,
-    for every hinge model, (3) a plate not much thicker than a neck (b < 2 t), where the first mode may be one
-    the planar models do not have: a neck's out-of-plane bending stiffness is ``b^2 int h^-3 / int h^-1`` times
-    its in-plane one (Euler-Bernoulli both ways: ``(b/t)^2`` for a leaf, less for a notch, whose thick parts
-    stiffen the out-of-plane bending less), so a body swinging on it out of the plane has about the square root
-    of that times its in-plane frequency (a new user's circular notch at b/t = 0.59: 0.43 estimated, 0.36 by
-    the 3D FE, 20.3 Hz out of the plane under 55.6 Hz in it).
+    Two checks, each against a model flexdyn has at hand (:mod:`flexdyn.prb.validity`): (1) every profiled
+    hinge's beam-theory stiffness against flexdyn's fit to its plane-stress FE (:mod:`flexdyn.hinges.fitted`),
+    which finds stubby necks (t/R near 1, short leaves) where beam theory is too stiff; beyond the fit's range
+    (t/R above 1) beam theory is not valid and the warning says so with the fit's bound; (2) every number
+    ``analyze`` prints against the PRB with each hinge's full compliance (hinge model "compliance"), one
+    warning per family: the modes up to the working mode and the working mode itself (the smallest effective
+    mass at the output), each port's stiffness and stroke, each amplification; it finds mechanisms where the
+    hinges' axial and shear compliance matter (a stiff actuator in series with the hinges, a leaf loaded along
+    its length in an amplifier's working mode). And, for every hinge model, (3) a plate not much thicker than
+    a neck (b < 2 t), where the first mode may be one the planar models do not have: a neck's out-of-plane
+    bending stiffness is ``b^2 int h^-3 / int h^-1`` times its in-plane one (Euler-Bernoulli both ways:
+    ``(b/t)^2`` for a leaf, less for a notch, whose thick parts stiffen the out-of-plane bending less), so a
+    body swinging on it out of the plane has about the square root of that times its in-plane frequency (a new
+    user's circular notch at b/t = 0.59: 0.43 estimated, 0.36 by the 3D FE, 20.3 Hz out of the plane under
+    55.6 Hz in it).
 
     Parameters
     ----------
@@ -167,11 +168,25 @@ def model_warnings(model, modes, names: dict[str, str] | None = None) -> tuple[s
         Its modes.
     names : dict of str to str, optional
         How the caller calls ``hinge_model`` (the command line: ``--hinge-model``).
+    statics : StaticResult, optional
+        Its statics (:func:`flexdyn.prb.static`), for the port and amplification checks; None: modes only.
+    safety_factor : float
+        Of the strokes in ``statics``.
 
     Returns
     -------
     tuple of str
         The warnings, empty when none applies (and for other hinge models than "prb").
+
+    Examples
+    --------
+    >>> import flexdyn as fd
+    >>> from flexdyn.prb import build, modal, static
+    >>> model = build(fd.load_example("bridge-amplifier"))    # pins cannot carry its working mode
+    >>> modes = modal(model)
+    >>> found = model_warnings(model, modes, statics=static(model))
+    >>> [("1771 -> 1205 Hz" in w, "475.9 kN/m -> 202.1 kN/m" in w) for w in found]
+    [(True, False), (False, True)]
     """
     out_of_plane = _out_of_plane(model.mechanism)
     if model.hinge_model != "prb" or model.fe_hinges:
@@ -181,12 +196,12 @@ def model_warnings(model, modes, names: dict[str, str] | None = None) -> tuple[s
     necks: dict[str, list[str]] = {}  # one warning per distinct finding, naming every hinge it concerns
     for hinge in mech.hinges:
         if hinge.profile is not None and hinge.stiffness is None and hinge.name in model.hinge_stiffness:
-            text = _stiff_neck(hinge, model.hinge_stiffness[hinge.name], mech, flag)
+            text = neck_warning(hinge, model.hinge_stiffness[hinge.name], mech, flag)
             if text:
                 necks.setdefault(text, []).append(f"'{hinge.name}'")
     found = [f"hinge{'s' if len(names_) > 1 else ''} {', '.join(names_)}: {text}" for text, names_ in necks.items()]
-    found.append(_series_compliance(mech, modes, flag))
-    return (*out_of_plane, *(w for w in found if w))
+    found += compliance_warnings(model, modes, statics, flag, safety_factor)
+    return (*out_of_plane, *found)
 
 
 #: Below this plate thickness / neck thickness a warning says the first mode may be out of the plane.
@@ -215,43 +230,6 @@ def _out_of_plane(mech) -> tuple[str, ...]:
             f"of the plane has about {ratios[name] ** 0.5:.2g} times its in-plane frequency, so the first mode may "
             "be out of the plane, which this planar model does not have (`flexdyn fem FILE --idealization 3d` has "
             "those modes)",)
-
-
-def _stiff_neck(hinge, used: float, mech, flag: str) -> str | None:
-    """How far the PRB's stiffness of ``hinge`` is off flexdyn's plane-stress FE fit, when above 5 %; fit-3d is
-    recommended only where it is inside its fitted range (else fe-3d alone)."""
-    from ..hinges.fitted import fit_stiffness, fitted_types, range_notes
-
-    p, material = hinge.profile, mech.material
-    if hinge.model.startswith("fit-") or p.type not in fitted_types("fit-plane-stress"):
-        return None
-    if material.nu is None or range_notes(p, material.nu, "plane-stress"):
-        return None  # outside the fitted range (or no nu to evaluate it): no claim
-    fe = float(fit_stiffness(p, material.E, mech.thickness, material.nu, "plane-stress"))
-    off = used / fe - 1 if fe > 0 else 0.0
-    if not abs(off) > WARN_ABOVE:
-        return None
-    outside = range_notes(p, material.nu, "3d", mech.thickness)  # b/t or a ratio beyond the fit-3d range
-    advice = (f"{flag} fe-3d follows the FE (fit-3d is extrapolated at this b/t and shape)" if outside else
-              f"the hinge model fit-3d or {flag} fe-3d follows the FE")
-    return (f"the {hinge.model} stiffness {used:.4g} N m/rad is {off:+.0%} off flexdyn's plane-stress FE of the "
-            f"neck ({fe:.4g} N m/rad, fit-plane-stress), and the PRB with it; {advice}")
-
-
-def _series_compliance(mech, modes, flag: str) -> str | None:
-    """A warning when the PRB with every hinge's full compliance moves the first mode by more than 5 %."""
-    if mech.lumped is not None or any(h.profile is None for h in mech.hinges) or not len(modes.frequencies):
-        return None
-    try:
-        full = modal(build(mech, hinge_model="compliance")).frequencies
-    except InputError:  # a hinge the compliance model cannot take: no claim either way
-        return None
-    off = float(full[0] / modes.frequencies[0] - 1) if modes.frequencies[0] > 0 else 0.0
-    if not abs(off) > WARN_ABOVE:
-        return None
-    return (f"with each hinge's full compliance (axial and shear as well as bending) the first mode is "
-            f"{full[0]:.4g} Hz, {off:+.0%} off the revolute PRB's {modes.frequencies[0]:.4g} Hz: the hinges' "
-            f"translational compliance matters here (e.g. a stiff actuator in series); use {flag} compliance")
 
 
 def _fe_hinges(mech) -> dict:
