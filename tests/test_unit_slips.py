@@ -55,3 +55,90 @@ def test_entries_that_take_a_frequency():
     assert measurement("f1=188.5 rad/s").value == pytest.approx(188.5 / TWO_PI, rel=1e-12)   # 30.0007 Hz
     assert measurement("f1 = 1800 rpm +- 6 rpm").std == pytest.approx(0.1, rel=1e-12)
     assert sampling_rate("12566.37 rad/s", "--fs") == pytest.approx(12566.37 / TWO_PI, rel=1e-12)  # 2 kHz
+
+
+# ------------------------------------------------------------------ material constants and plate without units
+
+LEVER = '''
+name = "lever"
+[material]
+name = "my 7075"
+E = "71.7 GPa"
+nu = 0.33
+rho = "2810 kg/m^3"
+yield_strength = "503 MPa"
+[plate]
+thickness = "8 mm"
+[[body]]
+name = "ground"
+fixed = true
+outline = [[-20, -10], [-5, -10], [-5, 10], [-20, 10]]
+[[body]]
+name = "lever"
+outline = [[5, -5], [60, -5], [60, 5], [5, 5]]
+[[hinge]]
+name = "H"
+between = ["ground", "lever"]
+at = [0, 0]
+profile = { type = "leaf", l = "10 mm", t = "0.5 mm" }
+[[port]]
+name = "tip"
+body = "lever"
+at = [60, 0]
+direction = "90 deg"
+'''
+
+
+def _with(old: str, new: str) -> str:
+    assert old in LEVER
+    return LEVER.replace(old, new)
+
+
+@pytest.mark.parametrize(("old", "new", "said"), [
+    ('rho = "2810 kg/m^3"', "rho = 2.81", "rho = 2.81 has no unit, so it is 2.81 kg/m^3 (bare numbers are SI)"),
+    ('rho = "2810 kg/m^3"', 'rho = "2.81"', "e.g. '2.81 g/cm^3'"),
+    ('rho = "2810 kg/m^3"', "rho = 28100", "22 590 kg/m^3 (osmium)"),
+    ('E = "71.7 GPa"', "E = 71.7", "E = 71.7 has no unit, so it is 71.7 Pa (bare numbers are SI)"),
+    ('E = "71.7 GPa"', "E = 71700", "e.g. '71700 GPa'"),      # MPa meant: 71.7 kPa, softer than any solid used
+    ('yield_strength = "503 MPa"', "yield_strength = 503", "e.g. '503 MPa'"),
+    ('thickness = "8 mm"', "thickness = 8", "thickness = 8 means 8 m (bare numbers are SI)"),
+    ('thickness = "8 mm"', 'thickness = "80"', "e.g. '80 mm'"),
+    ('t = "0.5 mm"', 't = "5"', "t = 5 means 5 m (bare numbers are SI)"),           # text, as a number was
+])
+def test_a_bare_constant_no_solid_has_is_refused(old, new, said):
+    from flexdyn.mechanism import loads
+
+    with pytest.raises(InputError, match=r"m\.toml: ") as error:
+        loads(_with(old, new), source="m.toml")
+    assert said in str(error.value)
+
+
+@pytest.mark.parametrize(("old", "new"), [
+    ('rho = "2810 kg/m^3"', "rho = 2810"), ('rho = "2810 kg/m^3"', 'rho = "2.81 g/cm^3"'),
+    ('E = "71.7 GPa"', "E = 71.7e9"), ('thickness = "8 mm"', "thickness = 0.008"),
+    ('E = "71.7 GPa"', 'E = "71.7 MPa"'),     # written with a unit: taken as written
+])
+def test_a_bare_constant_a_solid_has_and_any_written_unit_pass(old, new):
+    from flexdyn.mechanism import loads
+
+    loads(_with(old, new), source="m.toml")
+
+
+def test_overrides_and_python_materials_follow_the_rule():
+    from flexdyn.materials import Material
+    from flexdyn.mechanism import loads
+
+    for override, said in [({"plate.thickness": 8}, "thickness = 8 means 8 m"),
+                           ({"plate.thickness": "8"}, "thickness = 8 means 8 m"),
+                           ({"material.rho": 2.81}, "'2.81 g/cm^3'"), ({"material.E": "71.7"}, "'71.7 GPa'")]:
+        with pytest.raises(InputError, match=r"m\.toml") as error:
+            loads(LEVER, source="m.toml", overrides=override)
+        assert said in str(error.value), override
+    # --set plate.thickness=8mm and the SI float both give 8 mm: the plate's mass is rho t A (hand: 2810 * 0.008 *
+    # 55 mm * 10 mm), to round-off.
+    for value in ("8mm", 0.008):
+        lever = loads(LEVER, source="m.toml", overrides={"plate.thickness": value}).body("lever")
+        assert lever.mass == pytest.approx(2810 * 0.008 * 0.055 * 0.010, rel=1e-12)
+    with pytest.raises(InputError, match=r"'71.7 GPa'"):       # flexdyn hinge --E 71.7
+        Material.from_quantities("given by --E", E="71.7", nu=0.33)
+    assert Material.from_quantities("x", E=71.7e9, nu=0.33, rho="2.81 g/cm^3").rho == pytest.approx(2810.0)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from .errors import InputError
 from .units import to_si
 
-__all__ = ["PRESETS", "Material", "check_safety_factor", "material"]
+__all__ = ["BARE_RANGES", "PRESETS", "Material", "bare_constant_problem", "check_safety_factor", "is_bare", "material"]
 
 
 @dataclass(frozen=True)
@@ -102,15 +102,104 @@ class Material:
         Material
             In SI units.
         """
+        def si(key: str, value, unit: str, said: str) -> float:
+            number = float(to_si(value, unit, name=f"material '{name}' {said}"))
+            problem = bare_constant_problem(key, number, value) if is_bare(value) else None
+            if problem is not None:
+                raise InputError(f"material '{name}' {problem}", parameter=key)
+            return number
+
         return cls(
             name=name,
-            E=float(to_si(E, "Pa", name=f"material '{name}' E")),
+            E=si("E", E, "Pa", "E"),
             nu=float(to_si(nu, "", name=f"material '{name}' nu")),
-            rho=float(to_si(rho, "kg/m^3", name=f"material '{name}' rho")),
+            rho=si("rho", rho, "kg/m^3", "rho"),
             yield_strength=None if yield_strength is None
-            else float(to_si(yield_strength, "Pa", name=f"material '{name}' yield strength")),
+            else si("yield_strength", yield_strength, "Pa", "yield strength"),
             source=source,
         )
+
+
+#: What a material constant given as a bare number (SI: Pa, kg/m^3) may be, as (lowest, highest or None, the unit it
+#: was likely meant in, why): outside, no solid a flexure is made of has it, and the number is a unit slip (a
+#: density in g/cm^3, a modulus in GPa, a strength in MPa). The densities run from the lightest solids machined
+#: into a mechanism (balsa wood 160 kg/m^3, rigid foams from 100) to the densest there is (osmium, 22 590 kg/m^3),
+#: so a density in g/cm^3 (0.9 to 22.6) is never one; the softest material of a flexure is a silicone rubber
+#: (about 1 MPa), and the weakest yields above 1 MPa (soft polymers 10 MPa, pure aluminium 20 MPa), so a modulus in
+#: GPa or MPa or a strength in MPa is never one either. A constant written with its unit is taken as written.
+BARE_RANGES: dict[str, tuple[float, float | None, str, str]] = {
+    "E": (1e6, None, "GPa", "no solid a flexure is made of is softer than 1 MPa (a silicone rubber)"),
+    "rho": (100.0, 23000.0, "g/cm^3", "the solids a flexure is made of weigh 100 kg/m^3 (rigid foam, balsa) to "
+            "22 590 kg/m^3 (osmium)"),
+    "yield_strength": (1e6, None, "MPa", "no solid a flexure is made of yields below 1 MPa"),
+}
+
+_SI_UNITS = {"E": "Pa", "rho": "kg/m^3", "yield_strength": "Pa"}
+
+
+def is_bare(value) -> bool:
+    """Whether ``value`` was given without a unit: a number, or text that is only a number.
+
+    Parameters
+    ----------
+    value : object
+        A value as a file or a command line gives it.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> is_bare(2.81), is_bare(" 2.81 "), is_bare("2.81 g/cm^3"), is_bare(True)
+    (True, True, False, False)
+    """
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, int | float):
+        return True
+    if getattr(value, "plain", True) is False:  # an expression of parameters (mechanism.parameters.Evaluated)
+        return False
+    try:
+        float(str(value))
+    except ValueError:
+        return False
+    return True
+
+
+def bare_constant_problem(key: str, value: float, written) -> str | None:
+    """Why a material constant given as a bare number is a unit slip (:data:`BARE_RANGES`), or None.
+
+    Parameters
+    ----------
+    key : {"E", "rho", "yield_strength"}
+        The constant (any other key has no rule: None).
+    value : float
+        Its value in SI (Pa, kg/m^3).
+    written : object
+        How it was written, for the message.
+
+    Returns
+    -------
+    str or None
+        ``"rho = 2.81 has no unit, so it is 2.81 kg/m^3 (...)"``, or None when the value is one a solid has.
+
+    Examples
+    --------
+    >>> bare_constant_problem("rho", 2.81, 2.81)[:60]
+    'rho = 2.81 has no unit, so it is 2.81 kg/m^3 (bare numbers a'
+    >>> bare_constant_problem("rho", 2810.0, 2810) is None
+    True
+    """
+    if key not in BARE_RANGES:
+        return None
+    low, high, meant, why = BARE_RANGES[key]
+    if low <= abs(value) and (high is None or abs(value) <= high):
+        return None
+    shown = str(written).strip()
+    shown = shown[:-2] if shown.endswith(".0") else shown
+    return (f"{key} = {shown} has no unit, so it is {value:g} {_SI_UNITS[key]} (bare numbers are SI), and {why}: "
+            f"write it with its unit, e.g. '{shown} {meant}'")
 
 
 PRESETS: dict[str, Material] = {

@@ -33,6 +33,7 @@ from pydantic_core import PydanticCustomError
 
 from ..errors import InputError
 from ..hinges import PROFILE_TYPES
+from ..materials import bare_constant_problem, is_bare
 from ..units import to_si
 from .parameters import Evaluated, Failed, si_unit
 
@@ -204,14 +205,37 @@ def _check_bounds(value: float, raw: Any, field: str, gt=None, ge=None, lt=None,
     return value
 
 
-def quantity(unit: str, *, gt=None, ge=None, lt=None, le=None):
-    """An annotated float field: a quantity with the dimension of ``unit``, converted to it, with bounds."""
+def quantity(unit: str, *, gt=None, ge=None, lt=None, le=None, bare=None):
+    """An annotated float field: a quantity with the dimension of ``unit``, converted to it, with bounds; ``bare``
+    (si, written, field) -> a message or None: the unit-slip rule of a value written without a unit."""
 
     def validate(value: Any, info: ValidationInfo) -> float:
+        if bare is not None and is_bare(value):
+            try:
+                number = _to_si(value, unit, info.field_name)
+            except InputError as error:
+                _fail(str(error))
+            problem = bare(number, value, info.field_name)
+            if problem is not None:
+                _fail(problem)
         si = _si_scalar(value, unit, info.field_name)
         return _check_bounds(si, value, info.field_name, gt, ge, lt, le)
 
     return Annotated[float, BeforeValidator(validate)]
+
+
+def _bare_constant(si: float, raw: Any, field: str) -> str | None:
+    """A material constant without a unit that no solid has (:data:`flexdyn.materials.BARE_RANGES`)."""
+    return bare_constant_problem(field, si, show(raw) if not isinstance(raw, str) else raw)
+
+
+def _bare_length(si: float, raw: Any, field: str) -> str | None:
+    """A plate or notch dimension without a unit above :data:`_LARGEST_HINGE` (1 m): meant in mm."""
+    if abs(si) <= _LARGEST_HINGE:
+        return None
+    shown = show(raw) if not isinstance(raw, str) else raw.strip()
+    return (f"{field} = {shown} means {si:g} m (bare numbers are SI), and no flexure's plate or notch is over "
+            f"{_LARGEST_HINGE:g} m; write it with its unit, e.g. '{shown} mm'")
 
 
 def _length_scale(info: ValidationInfo) -> float:
@@ -410,10 +434,10 @@ class MaterialEntry(_Entry):
     """
 
     name: Name | None = None
-    E: quantity("Pa", gt=0) | None = None
+    E: quantity("Pa", gt=0, bare=_bare_constant) | None = None
     nu: quantity("", gt=-1, lt=0.5) | None = None
-    rho: quantity("kg/m^3", gt=0) | None = None
-    yield_strength: quantity("Pa", gt=0) | None = None
+    rho: quantity("kg/m^3", gt=0, bare=_bare_constant) | None = None
+    yield_strength: quantity("Pa", gt=0, bare=_bare_constant) | None = None
     source: StrictStr | None = None
 
 
@@ -426,7 +450,7 @@ class PlateEntry(_Entry):
         Plate thickness, m, > 0.
     """
 
-    thickness: quantity("m", gt=0)
+    thickness: quantity("m", gt=0, bare=_bare_length)
 
 
 class BodyEntry(_Entry):
@@ -481,6 +505,10 @@ def _custom_samples(raw: Any) -> tuple[np.ndarray, np.ndarray]:
     xs = [_si_scalar(p[0], "m", f"h #{i + 1} x", position=True) for i, p in enumerate(raw)]
     hs = [_check_bounds(_si_scalar(p[1], "m", f"h #{i + 1} h"), p[1], f"h #{i + 1} h", gt=0)
           for i, p in enumerate(raw)]
+    slip = next((_bare_length(h, p[1], f"h #{i + 1} h") for i, (p, h) in enumerate(zip(raw, hs, strict=True))
+                 if is_bare(p[1]) and h > _LARGEST_HINGE), None)
+    if slip is not None:
+        _fail(slip)
     return (np.array(xs), np.array(hs))
 
 
@@ -509,9 +537,10 @@ def _profile(value: Any, info: ValidationInfo) -> dict[str, Any]:
             params[key] = _custom_samples(raw)
         else:
             params[key] = _check_bounds(_si_scalar(raw, "m", key), raw, key, gt=0)
-            if not isinstance(raw, str) and params[key] > _LARGEST_HINGE:
-                _fail(f"{key} = {show(raw)} means {show(raw)} m (bare numbers are SI); write it with its unit, "
-                      f"e.g. '{show(raw)} mm'")
+            if is_bare(raw) and params[key] > _LARGEST_HINGE:
+                shown = show(raw) if not isinstance(raw, str) else raw.strip()
+                _fail(f"{key} = {shown} means {shown} m (bare numbers are SI); write it with its unit, "
+                      f"e.g. '{shown} mm'")
     return {"type": kind, **params}
 
 
