@@ -463,6 +463,10 @@ def _assumptions(mech, fmesh: FEMesh, idealization: str, intorder: int, springs,
                         "slowly without bound as the mesh is refined: the frequencies of a mode the actuator "
                         "stiffens converge slowly (a new user's amplifier: -0.2 % per halving of the body size), "
                         "so compare two mesh sizes before trusting their last digits",)
+    dampers = [f"'{h.name}' {h.damping:g} N m s/rad" for h in mech.hinges if h.damping]
+    if dampers:
+        assumptions += (f"hinge dampers ({', '.join(dampers)}) are not in the FE model: its damping ratios come "
+                        "from the description's modal or Rayleigh damping alone (the PRB model adds the dampers)",)
     if directions:
         assumptions += ("actuators' moving mass: a stack's effective axial mass, moving along the actuator's axis "
                         "only (m d d^T at the port's node, as in the PRB model)",)
