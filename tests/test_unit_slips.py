@@ -142,3 +142,29 @@ def test_overrides_and_python_materials_follow_the_rule():
     with pytest.raises(InputError, match=r"'71.7 GPa'"):       # flexdyn hinge --E 71.7
         Material.from_quantities("given by --E", E="71.7", nu=0.33)
     assert Material.from_quantities("x", E=71.7e9, nu=0.33, rho="2.81 g/cm^3").rho == pytest.approx(2810.0)
+
+
+# ------------------------------------------------------------------------------------------ bare angles
+
+@pytest.mark.parametrize(("old", "new", "said"), [
+    ('direction = "90 deg"', "direction = 90",
+     "direction = 90 has no unit, so it is 90 rad = 5156.62 deg (bare angles are radians)"),   # 90 * 180 / pi
+    ('direction = "90 deg"', 'direction = "-45"', "for degrees write '-45 deg'"),
+    ('at = [0, 0]\nprofile', 'at = [0, 0]\naxis = 90\nprofile', "axis = 90 has no unit"),
+])
+def test_a_bare_angle_beyond_one_turn_is_refused(old, new, said):
+    from flexdyn.mechanism import loads
+
+    with pytest.raises(InputError, match=r"a bare angle beyond one turn \(2 pi\) is a likely unit slip") as error:
+        loads(_with(old, new), source="m.toml")
+    assert said in str(error.value)
+
+
+def test_a_bare_angle_within_one_turn_is_radians_and_named_in_geometry_messages():
+    from flexdyn.mechanism import loads
+
+    port = loads(_with('direction = "90 deg"', "direction = 1.5707963267948966"), source="m.toml").port("tip")
+    assert port.direction == pytest.approx([0.0, 1.0], abs=1e-15)           # pi/2 rad, cos and sin to round-off
+    with pytest.raises(InputError) as error:      # 1.5 rad = 85.94 deg: the leaf's end faces miss both bodies
+        loads(_with("at = [0, 0]\nprofile", "at = [0, 0]\naxis = 1.5\nprofile"), source="m.toml")
+    assert "(axis = 1.5 has no unit: read as 1.5 rad = 85.9437 deg; for degrees write '1.5 deg')" in str(error.value)

@@ -835,19 +835,25 @@ def _build(doc: schema.Document, data: Mapping, source: str, where: str, unit: s
 
 
 def _unitless_noted(problems: list[str], data: Mapping, label: Callable[[str, str], str]) -> list[str]:
-    """Each problem of a hinge whose profile has a length without a unit (bare numbers are SI), saying how it was
-    read: ``(t = 0.6 has no unit: read as 0.6 m = 600 mm; for 0.6 mm write '0.6 mm')``."""
+    """Each problem of a hinge whose profile has a length without a unit (bare numbers are SI), or whose axis is an
+    angle without a unit (radians), saying how it was read: ``(t = 0.6 has no unit: read as 0.6 m = 600 mm; for
+    0.6 mm write '0.6 mm')``, ``(axis = 1.5 has no unit: read as 1.5 rad = 85.9437 deg; for degrees write '1.5
+    deg')``."""
     notes: dict[str, str] = {}
     for entry in data.get("hinge") or []:
-        profile = entry.get("profile") if isinstance(entry, Mapping) else None
-        if not isinstance(profile, Mapping) or not isinstance(entry.get("name"), str):
+        if not isinstance(entry, Mapping) or not isinstance(entry.get("name"), str):
             continue
+        profile = entry.get("profile")
         read = []
-        for key, raw in profile.items():
+        for key, raw in (profile.items() if isinstance(profile, Mapping) else ()):
             value = _bare_number(raw) if key not in ("type", "h") else None
             if value is not None:
                 hint = f"; for {value:g} mm write '{value:g} mm'" if value >= 0.01 else ""
                 read.append(f"{key} = {raw!r} has no unit: read as {value:g} m = {value * 1e3:g} mm{hint}")
+        axis = _bare_number(entry.get("axis"))
+        if axis:  # a bare 0 is 0 in every unit
+            read.append(f"axis = {entry['axis']!r} has no unit: read as {axis:g} rad = {math.degrees(axis):.6g} deg; "
+                        f"for degrees write '{axis:g} deg'")
         if read:
             notes[label("hinge", entry["name"]) + ":"] = "; ".join(read)
     return [next((f"{p} ({note})" for start, note in notes.items() if p.startswith(start)), p) for p in problems]

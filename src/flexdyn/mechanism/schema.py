@@ -336,6 +336,9 @@ def _vector_numbers(value: Any, field: str) -> Any:
 def _angle_or_vector(value: Any, field: str) -> float:
     """An angle from +x: "90 deg", a bare number (rad) or a direction vector [x, y]."""
     value = _vector_numbers(value, field)
+    angle = _bare_angle(value, field)
+    if angle is not None:
+        return angle
     if isinstance(value, list | tuple):
         if len(value) != 2 or not all(isinstance(c, int | float) and not isinstance(c, bool) for c in value):
             _fail(f"{field} = {show(value)}, expected an angle ('90 deg', radians) or a direction [x, y]")
@@ -352,6 +355,22 @@ def _angle_or_vector(value: Any, field: str) -> float:
                   "vector [x, y])")
         return _in_range(angle, value, "rad", field)
     return _si_scalar(value, "rad", field)
+
+
+def _bare_angle(value: Any, field: str) -> float | None:
+    """A bare angle (radians), refused beyond one turn (2 pi) as a likely slip for degrees; None for the rest."""
+    if isinstance(value, list | tuple) or not is_bare(value):
+        return None
+    try:
+        angle = _to_si(value, "rad", field)
+    except InputError as error:
+        _fail(str(error))
+    if abs(angle) > 2 * math.pi:
+        shown = show(value) if not isinstance(value, str) else value.strip()
+        _fail(f"{field} = {shown} has no unit, so it is {shown} rad = {math.degrees(angle):.6g} deg (bare angles "
+              f"are radians); a bare angle beyond one turn (2 pi) is a likely unit slip: for degrees write "
+              f"'{shown} deg'")
+    return angle if math.isfinite(angle) else _si_scalar(value, "rad", field)
 
 
 def _axis(value: Any, info: ValidationInfo) -> float:
