@@ -16,7 +16,8 @@ import numpy as np
 import flexdyn as fd
 from flexdyn.fem.energy import element_fields, stress_tensor
 from flexdyn.fem.geometry import hinge_zone, local_coordinates
-from flexdyn.fem.static import von_mises
+from flexdyn.fem.static import neck_stresses, von_mises
+from flexdyn.hinges.strength import max_stress
 
 LEVER = """
 name = "lever"
@@ -92,6 +93,16 @@ def main():
             print(f"| {name} | {n} | {neck['von_mises'] / 1e6:.2f}{flag} | {at.tolist()} | "
                   f"{neck['closed_form'] / 1e6:.2f} | {neck['von_mises'] / neck['closed_form']:.3f} | "
                   f"{st.stroke['tip'] * 1e6:.1f} | {old:.2f} | {old_at.tolist()} |", flush=True)
+    print()
+    print("| isolated circular hinge, 1 N m | FE peak principal / K_t 6 M / (b t^2) at 4 across |")
+    print("|---|---|")
+    al = fd.materials.material("Al 7075-T6")
+    for R, t in ((4.7e-3, 0.6e-3), (2e-3, 1e-3), (1e-3, 1e-3)):
+        profile = fd.hinges.make_profile("circular", R=R, t=t)
+        hinge = fd.fem.hinge_stiffness(profile, al, 8e-3, elements_across_neck=4)
+        found = neck_stresses(hinge.model, hinge.details["displacement"])["hinge"]
+        closed = float(max_stress(profile, b=8e-3, moment=hinge.moment))
+        print(f"| R {R * 1e3:g} mm, t {t * 1e3:g} mm (t/R {t / R:.2f}) | {found['principal'] / closed:.3f} |")
 
 
 if __name__ == "__main__":
