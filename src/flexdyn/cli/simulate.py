@@ -122,6 +122,7 @@ def simulate(
 ) -> None:
     """Time response at the ports: exact for the linear model; --nonlinear adds large rotations."""
     from .. import prb
+    from ..prb.nonlinear import check_large_rotation
     from ..prb.simulation import check_samples, simulate_ports
 
     check_hinge_model(hinge_model)
@@ -138,6 +139,8 @@ def simulate(
             mech = with_fe_hinges(mech, chosen)
         clock("PRB model")
         model = prb.build(mech, hinge_model=hinge_model)
+        if nonlinear:  # the large-rotation model's refusal, in the command line's words, before the linear run
+            check_large_rotation(model, {**_FLAGS, "nonlinear": "--nonlinear"})
         excitations = [parse_excitation(s, model.port_units) for s in excite]
         result = simulate_ports(model, excitations, _duration(duration), samples, nonlinear=nonlinear,
                                 hinge_model=hinge_model, safety_factor=safety_factor, names=_FLAGS,

@@ -37,8 +37,9 @@ from ..errors import InputError
 from ..results import TimeResponse
 from .bodies import rotation
 from .response import initial_state
+from .validity import hinge_model_setting
 
-__all__ = ["Mobility", "NonlinearPRB", "evaluation_budget", "mobility", "simulate_nonlinear"]
+__all__ = ["Mobility", "NonlinearPRB", "check_large_rotation", "evaluation_budget", "mobility", "simulate_nonlinear"]
 
 #: Second-order residual, relative to the largest second-order term, above which a motion breaks the joints.
 _LOCK_TOLERANCE = 1e-6
@@ -56,6 +57,50 @@ class _Point:
     mass: float
     inertia: float
     direction: np.ndarray | None   # restrict the mass to motion along this world direction
+
+
+def check_large_rotation(model, names: dict[str, str] | None = None) -> None:
+    r"""Refuse a model that has no large-rotation form: a lumped description, a hinge model other than "prb".
+
+    Parameters
+    ----------
+    model : LinearModel
+        From :func:`flexdyn.prb.build`.
+    names : dict of str to str, optional
+        How the caller calls ``hinge_model`` and the nonlinear run (the command line: ``{"hinge_model":
+        "--hinge-model", "nonlinear": "--nonlinear"}``); by default the Python names, and the message says
+        to build the model with ``hinge_model='prb'``.
+
+    Raises
+    ------
+    InputError
+        Naming the model's hinge model and how to ask for the PRB one.
+
+    Examples
+    --------
+    >>> import flexdyn as fd
+    >>> from flexdyn.prb import build
+    >>> model = build(fd.load_example("single-hinge-lever"), hinge_model="compliance")
+    >>> try:
+    ...     check_large_rotation(model, {"hinge_model": "--hinge-model", "nonlinear": "--nonlinear"})
+    ... except InputError as error:
+    ...     print(*str(error).split("; "), sep="\n")
+    --nonlinear: the large-rotation simulation is of the PRB (revolute) model
+    the compliance hinge model has no large-rotation form here: use --hinge-model prb
+    """
+    names = names or {}
+    if model.hinge_model == "lumped":
+        raise InputError(f"mechanism '{model.mechanism.name}': a lumped description has no geometry, so no "
+                         "large-rotation simulation; describe the bodies and hinges to use it", parameter="model")
+    if model.hinge_model == "prb" and not model.fe_hinges:
+        return
+    chosen = model.fe_hinges or model.hinge_model
+    if "hinge_model" not in names:
+        raise InputError(f"the nonlinear simulation is of the PRB (revolute) model; the {chosen} model has no "
+                         "large-rotation form here (build it with hinge_model='prb')", parameter="model")
+    raise InputError(f"{names.get('nonlinear', 'nonlinear')}: the large-rotation simulation is of the PRB "
+                     f"(revolute) model; the {chosen} hinge model has no large-rotation form here: use "
+                     f"{hinge_model_setting(names['hinge_model'], 'prb')}", parameter="nonlinear")
 
 
 class NonlinearPRB:
@@ -81,13 +126,7 @@ class NonlinearPRB:
     """
 
     def __init__(self, model, baumgarte: float | None = None):
-        if model.hinge_model == "lumped":
-            raise InputError(f"mechanism '{model.mechanism.name}': a lumped description has no geometry, so no "
-                             "large-rotation simulation; describe the bodies and hinges to use it", parameter="model")
-        if model.hinge_model != "prb":
-            raise InputError(f"the nonlinear simulation is of the PRB (revolute) model; the {model.hinge_model} "
-                             "model has no large-rotation form here (build it with hinge_model='prb')",
-                             parameter="model")
+        check_large_rotation(model)
         mech = model.mechanism
         self.model = model
         self.names = list(model.body_offsets)
