@@ -91,10 +91,11 @@ def _print(result) -> None:
     _print_modes(result.modes)
     for name, reason in result.skipped.items():
         console.print(f"[yellow]not run[/yellow] {escape(_NAMES.get(name, name))}: {escape(reason)}", markup=True)
+    source = result.prb_reference  # the pin model, or the compliance model when the joints lock as pins
     for dyn in result.dynamics:
         if dyn.mode is not None:
-            f = float(result.modal["prb"].frequencies[dyn.mode - 1])
-            console.print(Text(f"free decay of PRB mode {dyn.mode} ({f:.5g} Hz): {dyn.mode_reason}"
+            f = float(result.modal[source].frequencies[dyn.mode - 1])
+            console.print(Text(f"free decay of {_NAMES[source]} mode {dyn.mode} ({f:.5g} Hz): {dyn.mode_reason}"
                                + (f"; FE transient: {dyn.fem_mode_reason}" if dyn.fem_mode_reason else "")))
         has_fem = dyn.fem is not None
         title = (f"Free decay at {result.output}, ζ = {dyn.zeta:.4g}, T_d = {dyn.damped_period:.6g} s: "
@@ -155,6 +156,7 @@ def print_energy(result) -> None:
     """Where every FE mode (and its PRB partner) stores its energy, and what that says about the PRB premises."""
     from ..compare.energy import with_energy
 
+    source = result.prb_reference  # the pin model, or the compliance model when the joints lock as pins
     rows = [r for r in with_energy(result.modes.rows(), result.details.get("energy")) if r.get("energy")]
     if not rows:
         return
@@ -165,7 +167,7 @@ def print_energy(result) -> None:
     for entry in rows:
         e = entry["energy"]
         bending = {h: k["bending"] for h, k in e["hinge_kinds"].items() if e["hinges"].get(h, 0) >= 0.01}
-        prb = e.get("prb")
+        prb = e.get(source)
         table.add_row(str(entry["mode"]), f"{e['fem_mode']} ({entry[e['source']]['frequency']:.5g} Hz)",
                       _shares(e["hinges"]), _shares(bending, 0.0), _shares(e["bodies"]), _shares(e["springs"]),
                       _shares(e["masses"]),

@@ -106,8 +106,9 @@ class ModeComparison:
         return int(found[0]) if found.size else None
 
     def pair_mac(self, row: int, source: str = "fem") -> float | None:
-        """The MAC of the PRB-``source`` pair on ``row``: None when the row has no PRB mode or no such mode."""
-        if self.anchors[row] != "prb" or source not in self.macs:
+        """The MAC of the pair of :attr:`base` (the PRB model, or the compliance model when the pin model did not
+        run) and ``source`` on ``row``: None when the row has no mode of the base or no such mode."""
+        if self.anchors[row] != self.base or source not in self.macs:
             return None
         value = float(self.macs[source][row])
         return value if np.isfinite(value) else None
@@ -216,7 +217,8 @@ class ModeComparison:
                     ax.annotate(f"{value:.4g}", (xi, value), xytext=(4, 0), textcoords="offset points",
                                 va="center", fontsize=6)
         ax.set_xticks(np.arange(1, self.count + 1))
-        ax.set_xlabel("row (PRB mode, or a mode of another model without a PRB partner) (1)")
+        first = "PRB" if self.base == "prb" else self.base.replace("_", " ")
+        ax.set_xlabel(f"row ({first} mode, or a mode of another model without a {first} partner) (1)")
         ax.set_ylabel("natural frequency (Hz)")
         ax.set_yscale("log")
         ax.set_xlim(0.5, self.count + 0.9)  # room for the values written right of the last markers

@@ -64,7 +64,8 @@ def _source(result) -> dict:
             "displacements": dict(result.details.get("displacements", {}))}
 
 
-def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, force: float = 1.0) -> dict:
+def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, force: float = 1.0,
+                  reference: str = "prb") -> dict:
     """Statics of the PRB models and the plane-stress FE model in ``models`` for one load case.
 
     The load case: ``force`` at the input port (:func:`input_port`) along its direction, every other port
@@ -73,12 +74,15 @@ def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, fo
     Parameters
     ----------
     models : dict
-        By source name: ``prb`` (required, a ``LinearModel`` with ports), ``prb_compliance`` and ``fem`` (a
-        plane-stress ``FEModel``), each used when present.
+        By source name: ``prb`` (a ``LinearModel`` with ports), ``prb_compliance`` and ``fem`` (a plane-stress
+        ``FEModel``), each used when present; the model ``reference`` is required.
     safety_factor : float
         Allowable stress = yield strength / this, for the stroke (1).
     force : float
         The force at the input port, N.
+    reference : str
+        The PRB model whose ports and actuators place the load case: "prb" (pin hinges), or "prb_compliance"
+        for a mechanism whose joints lock as pins (no pin model).
 
     Returns
     -------
@@ -86,11 +90,12 @@ def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, fo
         ``{"load": {"port", "force", "safety_factor", "allowable_stress"}, "sources": {name: {"port_stiffness",
         "amplification" ("in -> out": ratio), "stroke", "hinge_stresses", "hinge_rotations", "displacements"}},
         "neck": {hinge: FE von_mises, principal, closed_form, kt, moment, axial, shear, at}, "skipped": {name:
-        reason}, "assumptions": [...]}`` in SI units (N/m, m, Pa, rad, N m, N); ``{}`` when no model has a port.
+        reason}, "assumptions": [...]}`` in SI units (N/m, m, Pa, rad, N m, N); ``{}`` when the reference model
+        is missing or has no port.
     """
     from .. import fem, prb
 
-    base = models.get("prb")
+    base = models.get(reference)
     if base is None or not base.ports:
         return {}
     port = input_port(base.mechanism, base.ports)
@@ -133,7 +138,8 @@ def _frequency_grid(modal: dict, count: int = 600) -> np.ndarray:
     return np.unique(np.concatenate([f, found[(found >= f[0]) & (found <= f[-1])]]))
 
 
-def output_frf(models: dict, modal: dict, output: str, f: np.ndarray | None = None) -> dict:
+def output_frf(models: dict, modal: dict, output: str, f: np.ndarray | None = None,
+               reference: str = "prb") -> dict:
     """Receptance from the input port (:func:`input_port`) to ``output`` of every model, m/N.
 
     PRB models by direct solution with their damping matrix, FE (plane stress) by modal superposition of its
@@ -142,7 +148,8 @@ def output_frf(models: dict, modal: dict, output: str, f: np.ndarray | None = No
     Parameters
     ----------
     models : dict
-        By source name: ``prb`` (required), ``prb_compliance`` and ``fem``, each used when present.
+        By source name: ``prb``, ``prb_compliance`` and ``fem``, each used when present; the model ``reference``
+        is required.
     modal : dict of str to ModalResult
         Their modes: the FE modes are superposed, and every model's frequencies place the default grid.
     output : str
@@ -150,16 +157,18 @@ def output_frf(models: dict, modal: dict, output: str, f: np.ndarray | None = No
     f : array_like, optional
         Frequencies, Hz; default 600 log-spaced points from 0.2 x the lowest to 1.5 x the highest natural
         frequency, plus the natural frequencies themselves.
+    reference : str
+        The PRB model whose ports and actuators place the input (as :func:`statics_study`).
 
     Returns
     -------
     dict
-        ``{"input", "output", "f" (Hz), "responses": {name: FrequencyResponse (m/N)}}``; ``{}`` when the PRB
-        model has no such port or is lumped.
+        ``{"input", "output", "f" (Hz), "responses": {name: FrequencyResponse (m/N)}}``; ``{}`` when the
+        reference model is missing, has no such port or is lumped.
     """
     from .. import fem, prb
 
-    base = models.get("prb")
+    base = models.get(reference)
     if base is None or output not in base.ports or base.hinge_model == "lumped":
         return {}
     source = input_port(base.mechanism, base.ports)

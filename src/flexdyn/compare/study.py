@@ -32,8 +32,36 @@ from .modes import MATCH_RATIO, ModeComparison, combine_measured, compare_modes
 from .responses import Integrator, modal_superposition
 from .statics import output_frf, statics_study
 
-__all__ = ["MechanismComparison", "compare_mechanism", "free_decay_duration", "measured_modal_result",
-           "output_channel"]
+__all__ = ["PRB_SOURCES", "MechanismComparison", "compare_mechanism", "free_decay_duration", "measured_modal_result",
+           "output_channel", "prb_label"]
+
+#: The PRB models in the order they may carry the study (output channel, released mode, free decays, statics):
+#: the pin model when it builds, else the compliance model, else the first PRB model with FE hinges.
+PRB_SOURCES = ("prb", "prb_compliance", "prb_fe_plane_stress", "prb_fe_plane_strain", "prb_fe_3d")
+
+
+def prb_label(source: str) -> str:
+    """The short name of a PRB source in sentences: "PRB" (pin hinges), "PRB compliance", "PRB fe-plane-stress".
+
+    Parameters
+    ----------
+    source : str
+        A key of :attr:`MechanismComparison.models` naming a PRB model ("prb", "prb_compliance", "prb_fe_3d", ...).
+
+    Returns
+    -------
+    str
+        The name used in the notes ("free decay of PRB compliance mode 1 ...").
+
+    Examples
+    --------
+    >>> prb_label("prb"), prb_label("prb_compliance"), prb_label("prb_fe_plane_stress")
+    ('PRB', 'PRB compliance', 'PRB fe-plane-stress')
+    """
+    if source == "prb":
+        return "PRB"
+    rest = source.removeprefix("prb_")
+    return "PRB " + (rest if rest == "compliance" else rest.replace("_", "-"))
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +92,11 @@ class MechanismComparison:
         Every model's and the study's assumptions.
     details : dict
         Further results: ``energy`` (per-mode shares), ``statics``, ``integrators``.
+    prb_reference : str
+        The PRB model the output channel, the released mode, the free decays, the statics' load case and the
+        hinge table's "used by the PRB" column are taken from: "prb" (pin hinges) when it builds, else the
+        first of :data:`PRB_SOURCES` that does (a mechanism whose joints lock as pins: the pin model is listed
+        in ``skipped``).
     energy_thresholds : dict
         Class attribute: the shares above which the energy study warns (``body``, ``hinge``, ``bending``).
     """
@@ -79,6 +112,7 @@ class MechanismComparison:
     output: str = ""
     assumptions: tuple[str, ...] = ()
     details: dict[str, Any] = field(default_factory=dict)
+    prb_reference: str = "prb"
 
     def to_json(self) -> dict:
         """The documented JSON of ``flexdyn compare --json``: ``modes``, ``periods``, and the context."""
@@ -102,6 +136,11 @@ class MechanismComparison:
             "assumptions": list(self.assumptions),
         }
 
+    @property
+    def reference_label(self) -> str:
+        """The name of :attr:`prb_reference` in sentences ("PRB", "PRB compliance"; :func:`prb_label`)."""
+        return prb_label(self.prb_reference)
+
     def hinge_stiffness(self) -> tuple[dict[str, dict[str, float]], list[str]]:
         """Every hinge by every stiffness model, beside the PRB's (:func:`.hinges.hinge_stiffness_table`).
 
@@ -112,7 +151,7 @@ class MechanismComparison:
         notes : list of str
             Models that do not apply, and why.
         """
-        return hinge_stiffness_table(self.mechanism, self.models.get("prb"))
+        return hinge_stiffness_table(self.mechanism, self.models.get(self.prb_reference))
 
     def energy_rows(self) -> list[dict]:
         """The rows of :attr:`modes`, each with the energy shares of its FE mode and PRB mode (when computed).
@@ -133,7 +172,7 @@ class MechanismComparison:
             ``input``, ``output``, ``f`` (Hz) and ``responses`` (name -> FrequencyResponse, m/N); empty when
             there is no port pair.
         """
-        return output_frf(self.models, self.modal, self.output)
+        return output_frf(self.models, self.modal, self.output, reference=self.prb_reference)
 
     def stabilisation(self, index: int):
         """The stabilisation diagram of the ``index``-th measured record, in its identification band.
@@ -294,6 +333,8 @@ class _Release:
 
     Attributes
     ----------
+    source : str
+        The PRB model released ("prb", or the compliance model when the pin model does not run).
     channel, unit : str
         The output port and its unit ("m" or "rad").
     amplitude : float
@@ -303,13 +344,14 @@ class _Release:
     x0 : ndarray
         The PRB initial displacement: the released mode scaled to ``-amplitude`` at the output.
     mode : int
-        The released PRB mode, 0-based; ``reason`` says why.
+        The released mode of ``source``, 0-based; ``reason`` says why.
     fem_mode : int or None
         The released FE mode, 0-based (None: no FE transient); ``fem_reason`` says why.
     shortest_period : float or None
         The PRB model's fastest period, s (bounds the default duration).
     """
 
+    source: str
     channel: str
     unit: str
     amplitude: float
@@ -377,13 +419,14 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
     """
     say = progress or (lambda message: None)
     say("PRB model")
-    models, modal, skipped = _prb_models(mechanism)
-    model = models["prb"]
+    models, modal, skipped = _prb_models(mechanism, hinge_model, say)
+    source = next(name for name in PRB_SOURCES if name in models)  # "prb" whenever the pin model builds
+    model = models[source]
     channel = output_channel(mechanism, model, output)
-    excited, reason = _decayed_mode(_first_modes(modal["prb"], modes), channel, model.port_units.get(channel, "m"),
+    excited, reason = _decayed_mode(_first_modes(modal[source], modes), channel, model.port_units.get(channel, "m"),
                                     mode)  # a bad --mode fails here, before the FE
-    _prb_compliance(mechanism, models, modal, skipped)
-    _prb_fe_hinges(mechanism, hinge_model, models, modal, skipped, say)
+    if not any(name.startswith("prb_fe_") for name in [*models, *skipped]):
+        _prb_fe_hinges(mechanism, hinge_model, models, modal, skipped, say)
     if not fem:
         skipped["fem"] = "FE not requested (--no-fem)"
     else:
@@ -394,25 +437,62 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
     table = compare_modes(modal)
 
     say("free decays")
-    notes = [f"free decay of PRB mode {excited + 1}: {reason}"]
+    notes = [*_reference_notes(source), f"free decay of {prb_label(source)} mode {excited + 1}: {reason}"]
     if zetas is None:
-        zetas = _decay_zetas(table, modal, excited, model.damping, notes)
-    release = _release(model, modal, table, channel, excited, reason, amplitude, notes)
+        zetas = _decay_zetas(table, modal, source, excited, model.damping, notes)
+    release = _release(model, modal, table, source, channel, excited, reason, amplitude, notes)
     dynamics = _free_decays(model, modal, release, zetas, integrators or (Integrator(),), duration, periods)
     assumptions = _assumptions(notes, table, modal)
     say("energy shares and statics")
-    extras = {"energy": energy_study(models, modal), "statics": statics_study(models)}
+    extras = {"energy": energy_study(models, modal), "statics": statics_study(models, reference=source)}
     return MechanismComparison(mechanism, table, dynamics, models, modal, identification, skipped, channel,
                                assumptions, {"amplitude": release.amplitude, "zetas": list(zetas),
-                                             "mode": excited + 1, "mode_reason": reason, **extras})
+                                             "mode": excited + 1, "mode_reason": reason, **extras}, source)
 
 
-def _prb_models(mechanism) -> tuple[dict, dict, dict]:
-    """The PRB model with PRB hinges and its modes: ``(models, modal, skipped)`` to be filled by the others."""
+def _prb_models(mechanism, hinge_model: str | None, say) -> tuple[dict, dict, dict]:
+    """The PRB models with pin and compliance hinges and their modes: ``(models, modal, skipped)``.
+
+    A pin model that does not build (joints that lock as pins: a rotor on three radial leaves, a leaf XY stage)
+    is skipped when another PRB model builds, which then carries the study; with neither, the PRB model with FE
+    hinges is tried (when asked for) before the pin model's error is raised."""
     from .. import prb
 
-    model = prb.build(mechanism, hinge_model="prb")
-    return {"prb": model}, {"prb": prb.modal(model)}, {}
+    models, modal, skipped = {}, {}, {}
+    try:
+        models["prb"] = prb.build(mechanism, hinge_model="prb")
+        modal["prb"] = prb.modal(models["prb"])
+    except InputError as error:
+        models.pop("prb", None)
+        pin_error = error
+    else:
+        pin_error = None
+    _prb_compliance(mechanism, models, modal, skipped)
+    if pin_error is None:
+        return models, modal, skipped
+    if not models:
+        _prb_fe_hinges(mechanism, hinge_model, models, modal, skipped, say)
+    if not models:
+        others = "; ".join(f"{prb_label(name)}: {reason}" for name, reason in skipped.items())
+        raise InputError(f"{pin_error}" + (f" (and no other PRB model builds: {others})" if others else ""),
+                         parameter=pin_error.parameter)
+    return models, modal, {"prb": _pin_reason(mechanism, pin_error, next(iter(models))), **skipped}
+
+
+def _pin_reason(mechanism, error: InputError, source: str) -> str:
+    """Why the pin model is skipped, and which PRB model carries the study instead."""
+    text = str(error).removeprefix(f"mechanism '{mechanism.name}': ")
+    if "lock" in text:  # prb.build: "the joints lock every body (0 degrees of freedom)"
+        return f"the joints lock as pins: a pin model has no motion; the {prb_label(source)} model carries it"
+    return f"{text}; the {prb_label(source)} model carries the study"
+
+
+def _reference_notes(source: str) -> list[str]:
+    """The study's first note when the pin model did not run: which PRB model is the reference, and for what."""
+    if source == "prb":
+        return []
+    return [f"reference PRB model: {prb_label(source)}, for the output channel, the released mode, the free decays, "
+            "the energy shares and the statics (the pin model did not run)"]
 
 
 def _prb_compliance(mechanism, models: dict, modal: dict, skipped: dict) -> None:
@@ -476,21 +556,21 @@ def _assumptions(notes: list, table, modal: dict) -> tuple[str, ...]:
         [*notes, *table.notes, *(f"{name}: {a}" for name, result in modal.items() for a in result.assumptions)]))
 
 
-def _release(model, modal: dict, table, channel: str, excited: int, reason: str, amplitude: float | None,
-             notes: list) -> _Release:
-    """The free-decay experiment on PRB mode ``excited`` read at ``channel``; the FE choice is added to
-    ``notes``."""
+def _release(model, modal: dict, table, source: str, channel: str, excited: int, reason: str,
+             amplitude: float | None, notes: list) -> _Release:
+    """The free-decay experiment on mode ``excited`` of the PRB model ``source`` read at ``channel``; the FE choice
+    is added to ``notes``."""
     unit = model.port_units.get(channel, "m")
     amplitude = amplitude if amplitude is not None else (1e-3 if unit == "rad" else 1e-4)
     row = np.asarray(model.ports[channel], dtype=float)
-    shape = np.asarray(modal["prb"].shapes)[:, excited]
+    shape = np.asarray(modal[source].shapes)[:, excited]
     x0 = -amplitude / float(row @ shape) * shape
-    fem_index, fem_reason = _fem_partner(table, excited, modal.get("fem"), channel)
+    fem_index, fem_reason = _fem_partner(table, source, excited, modal.get("fem"), channel)
     if fem_reason:
         notes.append(f"FE transient: {fem_reason}")
     omega_max = float(np.sqrt(np.abs(scipy.linalg.eigvals(model.K, model.M)).max()))
     shortest = 2 * np.pi / omega_max if omega_max > 0 and np.isfinite(omega_max) else None
-    return _Release(channel, unit, amplitude, row, x0, excited, reason, fem_index, fem_reason, shortest)
+    return _Release(source, channel, unit, amplitude, row, x0, excited, reason, fem_index, fem_reason, shortest)
 
 
 def _free_decays(model, modal: dict, release: _Release, zetas, integrators, duration: float | None,
@@ -499,7 +579,7 @@ def _free_decays(model, modal: dict, release: _Release, zetas, integrators, dura
     r = release
     dynamics = []
     for zeta in zetas:
-        f1 = float(modal["prb"].frequencies[r.mode])
+        f1 = float(modal[r.source].frequencies[r.mode])
         t_end = duration or free_decay_duration(f1, zeta, shortest_period=r.shortest_period)
         C = modal_damping_matrix(model.M, model.K, zeta)
         fem_response = None if r.fem_mode is None else _fem_transient(modal["fem"], r, zeta)
@@ -507,7 +587,7 @@ def _free_decays(model, modal: dict, release: _Release, zetas, integrators, dura
             dynamics.append(compare_free_decay(
                 model.M, C, model.K, r.x0, np.zeros_like(r.x0), r.row, t_end, integrator, fem_response, periods,
                 f"{r.unit}/s",
-                (f"free decay of PRB mode {r.mode + 1} released from rest, output {r.channel} at "
+                (f"free decay of {prb_label(r.source)} mode {r.mode + 1} released from rest, output {r.channel} at "
                  f"{-r.amplitude:g} {r.unit}",
                  f"modal damping zeta = {zeta:.6g} on every mode", f"duration {t_end:.4g} s"),
                 mode=r.mode + 1, mode_reason=r.reason,
@@ -557,43 +637,47 @@ def _decayed_mode(result: ModalResult, channel: str, unit: str, mode: int | None
     return index, reason + (f"; {', '.join(others)})" if others else ")")
 
 
-def _fem_partner(table, excited: int, fem_result: ModalResult | None, channel: str) -> tuple[int | None, str]:
-    """The FE mode the FE transient releases: the one paired by shape with the decayed PRB mode, else (no
-    pair) the FE mode dominating the output; None when there is no FE or it has no such port."""
+def _fem_partner(table, source: str, excited: int, fem_result: ModalResult | None,
+                 channel: str) -> tuple[int | None, str]:
+    """The FE mode the FE transient releases: the one paired by shape with the decayed mode of the PRB model
+    ``source``, else (no pair) the FE mode dominating the output; None when there is no FE or it has no such
+    port."""
     if fem_result is None or channel not in fem_result.port_shapes:
         return None, ""
     mass = np.asarray(fem_result.effective_mass.get(channel, []), dtype=float)
-    row = table.row_of("prb", excited)
+    label = prb_label(source)
+    row = table.row_of(source, excited)
     index = int(table.matches["fem"][row]) if row is not None and "fem" in table.matches else -1
     if index >= 0 and np.isfinite(mass[index]) and abs(float(fem_result.port_shapes[channel][index])) > 0:
         mac = table.macs["fem"][row]
         how = f"MAC {mac:.2f}" if np.isfinite(mac) else "matched by order"
-        return index, f"FE mode {index + 1}, the partner of PRB mode {excited + 1} ({how})"
+        return index, f"FE mode {index + 1}, the partner of {label} mode {excited + 1} ({how})"
     finite = np.isfinite(mass) & (np.abs(np.asarray(fem_result.port_shapes[channel], dtype=float)) > 0)
     if not finite.any():
         return None, f"no FE mode moves the output {channel}: no FE transient"
     index = int(np.argmin(np.where(finite, mass, np.inf)))
-    return index, (f"PRB mode {excited + 1} has no FE partner (MAC below the threshold): FE mode {index + 1}, "
+    return index, (f"{label} mode {excited + 1} has no FE partner (MAC below the threshold): FE mode {index + 1}, "
                    f"the smallest FE effective mass at {channel}")
 
 
-def _decay_zetas(table, modal, excited: int, damping: str, notes: list) -> list[float]:
-    """The damping ratio of the free decay: the measured mode on the decayed PRB mode's row, else the PRB
-    model's ratio of that mode, else 0.01; the choice is added to ``notes``."""
+def _decay_zetas(table, modal, source: str, excited: int, damping: str, notes: list) -> list[float]:
+    """The damping ratio of the free decay: the measured mode on the row of the decayed mode (of the PRB model
+    ``source``), else that model's ratio of the mode, else 0.01; the choice is added to ``notes``."""
     measured = modal.get("measured")
-    row = table.row_of("prb", excited)
+    label = prb_label(source)
+    row = table.row_of(source, excited)
     if measured is not None:
         index = int(table.matches["measured"][row]) if row is not None else -1
         zeta = float(measured.damping_ratios[index]) if index >= 0 else float("nan")
         if np.isfinite(zeta):
             notes.append(f"free decay at the measured damping ratio of the measured mode at "
-                         f"{float(measured.frequencies[index]):.5g} Hz, matched to PRB mode {excited + 1}")
+                         f"{float(measured.frequencies[index]):.5g} Hz, matched to {label} mode {excited + 1}")
             return [zeta]
-        notes.append(f"no measured mode matches PRB mode {excited + 1} (within a factor of "
+        notes.append(f"no measured mode matches {label} mode {excited + 1} (within a factor of "
                      f"{MATCH_RATIO:g} in frequency): the measured damping is not used for the free decay")
-    prb_zeta = float(modal["prb"].damping_ratios[excited])
+    prb_zeta = float(modal[source].damping_ratios[excited])
     if prb_zeta > 0:
-        notes.append(f"free decay at the PRB model's damping ratio of that mode ({damping})")
+        notes.append(f"free decay at the {label} model's damping ratio of that mode ({damping})")
         return [prb_zeta]
     notes.append("no damping given: the free decay assumes zeta = 0.01")
     return [0.01]

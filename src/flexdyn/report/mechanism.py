@@ -122,9 +122,11 @@ def _modes_section(doc: HtmlDocument, comparison) -> None:
             zeta_row.append(zeta)
         rows.append(row)
         damping.append(zeta_row)
+    anchor = ("the row's PRB mode (or PRB-compliance mode where the PRB has none)" if table.base == "prb" else
+              f"the row's mode of {pretty(table.base)} (the pin model did not run)")
     notes = [f"in brackets: (f - f_ref) / f_ref with f_ref = {pretty(table.reference)}; each cell names the "
-             "mode of that method on the row and its MAC against the row's PRB mode (or PRB-compliance mode "
-             "where the PRB has none)", *table.notes, *table.unpaired_lines(pretty)]
+             f"mode of that method on the row and its MAC against {anchor}", *table.notes,
+             *table.unpaired_lines(pretty)]
     section.table(headers, rows, caption="Undamped natural frequencies of every method, modes paired by shape",
                   notes=notes)
     section.table(["row", *[pretty(name) for name in names]], damping, caption="Damping ratios",
@@ -135,10 +137,12 @@ def _modes_section(doc: HtmlDocument, comparison) -> None:
     section.figure(lambda: figures.frequency_figure(table, names={name: pretty(name) for name in names}),
                    "frequencies",
                    "Natural frequencies of every method, mode by mode, with the difference from the reference.")
-    prb_model, prb_modal = comparison.models.get("prb"), comparison.modal.get("prb")
+    source = comparison.prb_reference  # the pin model, or the compliance model when the joints lock as pins
+    prb_model, prb_modal = comparison.models.get(source), comparison.modal.get(source)
     if prb_model is not None and prb_model.hinge_model != "lumped" and prb_modal.shapes is not None:
+        shown = "PRB" if source == "prb" else pretty(source)
         section.figure(lambda: figures.prb_mode_shape_figure(prb_model, prb_modal), "prb-modes",
-                       "PRB mode shapes: rigid bodies moved by each mode (exaggerated).")
+                       f"{shown} mode shapes: rigid bodies moved by each mode (exaggerated).")
     fe_model, fe_modal = comparison.models.get("fem"), comparison.modal.get("fem")
     if fe_model is not None and fe_modal is not None and fe_model.dim == 2:
         section.figure(lambda: figures.fem_mode_shape_figure(fe_model, fe_modal), "fem-modes",
@@ -195,12 +199,13 @@ def _dynamics_sections(doc: HtmlDocument, comparison) -> None:
 
 def _decayed_mode_lines(comparison) -> list[str]:
     """Which PRB mode the free decays release and why, and which FE mode the FE transient does."""
+    source, label = comparison.prb_reference, comparison.reference_label
     lines = []
     for dyn in comparison.dynamics:
         if dyn.mode is None:
             continue
-        f = float(comparison.modal["prb"].frequencies[dyn.mode - 1])
-        lines.append(f"PRB mode {dyn.mode} ({f:.5g} Hz): {dyn.mode_reason}")
+        f = float(comparison.modal[source].frequencies[dyn.mode - 1])
+        lines.append(f"{label} mode {dyn.mode} ({f:.5g} Hz): {dyn.mode_reason}")
         if dyn.fem_mode_reason:
             lines.append(f"FE transient: {dyn.fem_mode_reason}")
     return list(dict.fromkeys(lines))
@@ -349,11 +354,13 @@ def energy_section(doc: HtmlDocument, comparison) -> None:
     rows = [entry for entry in comparison.energy_rows() if entry.get("energy")]
     if not rows:
         return
+    source = comparison.prb_reference  # the pin model, or the compliance model when the joints lock as pins
     section = doc.section("Where the energy is: why PRB and FE differ")
+    which = "the PRB mode" if source == "prb" else f"the mode of {pretty(source)} (the pin model did not run)"
     section.paragraph(
         "For every FE mode, the share of its strain energy in each hinge zone (the neck and its two short end "
         "strips), each body and each actuator spring, and the share of its kinetic energy in the lumped masses; "
-        "beside it, the same shares of the PRB mode on the same row (paired by shape). The PRB model assumes "
+        f"beside it, the same shares of {which} on the same row (paired by shape). The PRB model assumes "
         f"rigid links: when the bodies hold more than {100 * rules['body']:g} % of the FE strain energy, that "
         "premise fails. A revolute PRB hinge only turns: a hinge holding more than "
         f"{100 * rules['hinge']:g} % of the strain energy with less than {100 * rules['bending']:g} % of its own in "
@@ -361,9 +368,9 @@ def energy_section(doc: HtmlDocument, comparison) -> None:
     table = []
     for entry in rows:
         e = entry["energy"]
-        prb = e.get("prb")
+        prb = e.get(source)
         fe_f = entry[e["source"]]["frequency"]
-        prb_f = entry["prb"]["frequency"] if isinstance(entry.get("prb"), dict) else None
+        prb_f = entry[source]["frequency"] if isinstance(entry.get(source), dict) else None
         kinds = "; ".join(f"{h}: bending {_percent(k['bending'])}, axial {_percent(k['axial'])}, shear "
                           f"{_percent(k['shear'])}" for h, k in e["hinge_kinds"].items()
                           if e["hinges"].get(h, 0) >= 0.01)
@@ -540,6 +547,9 @@ def mechanism_document(comparison, progress=None, png: bool = False) -> tuple[Ht
                 text += f"; the FE transient differs by {last['time_error_fem']:.3g} of a period there"
             lines.append(text)
     lines += [f"not run: {pretty(k)} ({v})" for k, v in comparison.skipped.items()]
+    if comparison.prb_reference != "prb":
+        lines.append(f"reference PRB model: {pretty(comparison.prb_reference)} (output channel, released mode, free "
+                     "decays, energy shares and statics), the pin model not running")
     lines += energy_summary(comparison)
     summary.items(lines)
     _description_section(doc, comparison)
