@@ -168,3 +168,31 @@ def test_a_bare_angle_within_one_turn_is_radians_and_named_in_geometry_messages(
     with pytest.raises(InputError) as error:      # 1.5 rad = 85.94 deg: the leaf's end faces miss both bodies
         loads(_with("at = [0, 0]\nprofile", "at = [0, 0]\naxis = 1.5\nprofile"), source="m.toml")
     assert "(axis = 1.5 has no unit: read as 1.5 rad = 85.9437 deg; for degrees write '1.5 deg')" in str(error.value)
+
+
+# ------------------------------------------------------------------------- --set of a coordinate, bare number
+
+@pytest.mark.parametrize("written", ["at = [60, 0]", "at = [60.0, 0]"])
+def test_a_bare_coordinate_override_is_metres_however_the_file_wrote_it(written):
+    from flexdyn.mechanism import loads
+
+    text = LEVER.replace("at = [60, 0]", written)
+    for value in (0.05, "0.05", "50 mm", "50"):   # "50": the same rule, 50 m, off the lever (refused below)
+        if value == "50":
+            with pytest.raises(InputError) as error:
+                loads(text, source="m.toml", overrides={"port.tip.at.0": value}, override_option="--set")
+            assert ("m.toml: note: --set port.tip.at.0=50 is 50 m: a bare number given as an override is SI"
+                    in str(error.value)) and "write '50 mm'" in str(error.value)
+            continue
+        port = loads(text, source="m.toml", overrides={"port.tip.at.0": value}).port("tip")
+        assert port.at[0] == pytest.approx(0.05, rel=1e-12), value
+
+
+def test_an_integer_entry_stays_an_integer_under_an_override():
+    from flexdyn.mechanism import loads
+
+    text = LEVER.replace('outline = [[5, -5], [60, -5], [60, 5], [5, 5]]',
+                         'outline = [[5, -5], [60, -5], [60, 5], [5, 5]]\n'
+                         'holes = [{ center = [30, 0], radius = 2, segments = 16 }]')
+    lever = loads(text, source="m.toml", overrides={"body.lever.holes.0.segments": "32"}).body("lever")
+    assert len(lever.holes[0]) == 32

@@ -335,10 +335,12 @@ class Description:
             return value
         number = _number(value)
         if number is not None:
+            # A bare number is SI: metres for a coordinate, whether the file wrote that coordinate as 78 or 78.0;
+            # an integer entry (a hole's segments) stays an integer.
+            if key in COORDINATE_KEYS:
+                return Evaluated(f"{value} m", number, LENGTH)
             if isinstance(current, int) and not isinstance(current, bool) and number.is_integer():
                 return int(number)
-            if any(p in COORDINATE_KEYS for p in path if isinstance(p, str)):
-                return Evaluated(f"{value} m", number, LENGTH)
             return number
         try:
             expression = compile_expression(value, set(self.table.expressions), self.scale)

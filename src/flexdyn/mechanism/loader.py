@@ -60,7 +60,7 @@ from ..materials import PRESETS, Material, material
 from ..outputs import read_text
 from ..units import to_si
 from . import geometry, schema, validation
-from .description import Description
+from .description import COORDINATE_KEYS, Description
 from .examples import EXAMPLES, example_path
 from .model import (
     Actuator,
@@ -393,8 +393,31 @@ def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: s
     description = compile_description(data, where)
     if description.parametric or overrides:
         data, _ = description.resolve(overrides, override_option)
-    return from_resolved(data, source=source, where=where, hinge_model=hinge_model,
-                         hinge_model_option=hinge_model_option)
+    try:
+        return from_resolved(data, source=source, where=where, hinge_model=hinge_model,
+                             hinge_model_option=hinge_model_option)
+    except MechanismError as error:
+        notes = _bare_coordinate_overrides(overrides, override_option, data, where)
+        if not notes:
+            raise
+        raise MechanismError([*error.problems, *notes], parameter=error.parameter) from None
+
+
+def _bare_coordinate_overrides(overrides: Mapping[str, Any] | None, option: str | None, data: Mapping,
+                               where: str) -> list[str]:
+    """A note for each override that set a coordinate to a bare number (SI: metres, where the file's own bare
+    coordinates are in its length_unit), for the messages of a description that then fails its checks."""
+    unit = data.get("length_unit", "mm") if isinstance(data.get("length_unit", "mm"), str) else "mm"
+    notes = []
+    for name, value in (overrides or {}).items():
+        keys = [part for part in str(name).split(".") if not part.lstrip("-").isdigit()]
+        number = _bare_number(value)
+        if keys and keys[-1] in COORDINATE_KEYS and number is not None:
+            label = f"{option} {name}={value}" if option else f"overrides[{name!r}] = {value!r}"
+            notes.append(f"{where}: note: {label} is {number:g} m: a bare number given as an override is SI "
+                         f"(metres for a coordinate), while the file's bare coordinates are in its length_unit; "
+                         f"for {number:g} {unit} write '{number:g} {unit}'")
+    return notes
 
 
 def check_hinge_model(hinge_model: str | None) -> None:
