@@ -267,8 +267,13 @@ def neck_warning(hinge, used: float, mech, flag: str = "hinge_model") -> str | N
 
     Inside the fitted range: when above 5 %, with fit-3d recommended where it is inside its own range (else
     fe-3d alone). Beyond the range's stubby end (the neck's thickness ratio above it, t/R > 1 for a circular
-    notch) beam theory is not valid, and the warning is given whatever the figure: the fit, held at its range
-    end, bounds the FE stiffness from above, so beam theory is at least that far off; the FE is recommended.
+    notch) beam theory is not valid, and the warning is given whatever the figure, with the fit held at its
+    range end (:func:`flexdyn.hinges.fitted.correction`) and the FE recommended. There the figure is one of the
+    neck alone between rigid end sections, about what flexdyn's FE of the neck gives (t/R = 1.2: +15.9 % against
+    +15.8 %; it falls to +9 % at t/R = 3), and the part is softer still: its bodies deform around a stubby neck,
+    which no PRB has (the single-hinge lever at R = 2 mm, t/R 1.2 to 3: the PRB's K_eq is +65 % to +155 % off
+    the FE of the whole part's first mode, bench/stubby_necks.py), so the PRB is stiffer than the part by at
+    least the figure.
     Outside the range otherwise (a slender neck, another shape ratio, nu): the held fit's figure, when above 5 %.
 
     Parameters
@@ -296,7 +301,7 @@ def neck_warning(hinge, used: float, mech, flag: str = "hinge_model") -> str | N
     fe = float(fit_stiffness(p, material.E, mech.thickness, material.nu, "plane-stress"))
     off = used / fe - 1 if fe > 0 else 0.0
     stated = (f"the {hinge.model} stiffness {used:.4g} N m/rad is {{how}}{off:+.0%} off flexdyn's plane-stress FE "
-              f"of the neck ({{fe}}), and the PRB with it")
+              f"of the neck ({{fe}})")
     if not range_notes(p, material.nu, "plane-stress"):
         if not abs(off) > WARN_ABOVE:
             return None
@@ -304,16 +309,18 @@ def neck_warning(hinge, used: float, mech, flag: str = "hinge_model") -> str | N
         advice = (f"{hinge_model_setting(flag, 'fe-3d')} follows the FE (fit-3d is extrapolated at this b/t and "
                   f"shape)" if outside else f"the hinge model fit-3d or {hinge_model_setting(flag, 'fe-3d')} "
                   "follows the FE")
-        return f"{stated.format(how='', fe=f'{fe:.4g} N m/rad, fit-plane-stress')}; {advice}"
+        return f"{stated.format(how='', fe=f'{fe:.4g} N m/rad, fit-plane-stress')}, and the PRB with it; {advice}"
     fitted = fit(p.type, "plane-stress")
     values = {**shape_ratios(p), "nu": np.asarray(material.nu, float)}
     thickness, _, _, highest = fitted.variables[0]  # t/R, t/c, t/r, t/(H-t), t/l: the neck's thickness ratio
     stubby = float(np.max(values[thickness])) > highest * (1 + 1e-12)
     if not stubby and not abs(off) > WARN_ABOVE:
         return None
-    where = (f"the neck is outside the range fitted to flexdyn's FE ({', '.join(fitted.outside(values))})"
-             + (", where beam theory is not valid" if stubby else ""))
-    held = f"{fe:.4g} N m/rad by the fit held at its range end"
-    return (f"{where}: {stated.format(how='at least ' if stubby else 'about ', fe=held)}; "
-            f"{hinge_model_setting(flag, 'fe-plane-stress')} (or fe-3d) follows the FE of each neck, `flexdyn "
-            "compare FILE` the FE of the whole part")
+    where = f"the neck is outside the range fitted to flexdyn's FE ({', '.join(fitted.outside(values))})"
+    held = f"{fe:.4g} N m/rad, the fit held at its range end"
+    fe_advice = (f"`flexdyn compare FILE` has the FE of the whole part, {hinge_model_setting(flag, 'fe-plane-stress')}"
+                 " the FE of each neck alone")
+    if not stubby:
+        return f"{where}: {stated.format(how='about ', fe=held)}, and the PRB with it; {fe_advice}"
+    return (f"{where}, where beam theory is not valid: {stated.format(how='', fe=held)}, and the PRB is stiffer "
+            f"than the part by at least that, as the bodies around a neck this stubby deform too; {fe_advice}")
