@@ -196,3 +196,17 @@ def test_an_integer_entry_stays_an_integer_under_an_override():
                          'holes = [{ center = [30, 0], radius = 2, segments = 16 }]')
     lever = loads(text, source="m.toml", overrides={"body.lever.holes.0.segments": "32"}).body("lever")
     assert len(lever.holes[0]) == 32
+
+
+# --------------------------------------------------------------------------------- a material per body
+
+def test_a_material_inside_a_body_says_the_one_material_rule():
+    from flexdyn.mechanism import loads
+
+    text = LEVER.replace('name = "lever"\noutline', 'name = "lever"\nmaterial = "Ti-6Al-4V"\noutline')
+    with pytest.raises(InputError) as error:
+        loads(text, source="m.toml")
+    said = str(error.value)
+    assert "body 'lever' ([[body]] #2) has material = ..., a top-level key of the file that [[body]] does not take" \
+        in said and "give its mass, inertia and centroid in its [[body]]" in said
+    assert "move [[body]] below" not in said     # it is below them already

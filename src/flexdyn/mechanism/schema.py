@@ -873,8 +873,34 @@ def misplaced_keys(data: Any) -> list[str]:
         entries = [(header, value)] if isinstance(value, dict) else []
         if key in ARRAY_TABLES and isinstance(value, list):
             entries = [(f"{header} #{i + 1}", v) for i, v in enumerate(value) if isinstance(v, dict)]
-        for where, entry in entries:
-            messages += [f"{k!r} is a top-level key, but it sits in {where}: in TOML every key after a [table] "
-                         f"header belongs to that table; move {header} below the top-level keys"
-                         for k in entry if k in top and k not in allowed]
+        for number, (where, entry) in enumerate(entries, 1):
+            for k in entry:
+                if k not in top or k in allowed:
+                    continue
+                if k in data or number < len(entries):  # the file has the key already, or it is mid-array
+                    named = entry.get("name") if isinstance(entry.get("name"), str) else None
+                    messages.append(_per_entry_key(k, f"{key} {named!r} ({where})" if named else where, header,
+                                                   allowed))
+                else:
+                    messages.append(f"{k!r} is a top-level key, but it sits in {where}: in TOML every key after a "
+                                    f"[table] header belongs to that table; move {header} below the top-level keys")
     return messages
+
+
+#: What to do instead of giving an entry its own value of a top-level key.
+_PER_ENTRY = {
+    "material": "a part is cut from one plate of one material (the top-level material, for every body); for a body "
+                "of another material, or with parts added, give its mass, inertia and centroid in its [[body]] (they "
+                "replace the values drawn from its outline) or add a [[point_mass]] on it",
+    "hinge_model": "the top-level hinge_model is the model of every hinge; a hinge's own stiffness model is its "
+                   "model key (flexdyn.hinges.MODELS)",
+    "length_unit": "one length_unit holds for the whole file; write this entry's coordinates as lengths with their "
+                   "unit ('3.1 in')",
+}
+
+
+def _per_entry_key(key: str, where: str, header: str, allowed: set[str]) -> str:
+    """A top-level key given to one entry (an array entry that is not the last, or a key the file has already):
+    the entry's own value was meant, and the entry has no such key."""
+    rule = _PER_ENTRY.get(key, f"the keys of {header} are: {', '.join(sorted(allowed))}")
+    return f"{where} has {key} = ..., a top-level key of the file that {header} does not take: {rule}"
