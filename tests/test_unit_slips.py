@@ -210,3 +210,19 @@ def test_a_material_inside_a_body_says_the_one_material_rule():
     assert "body 'lever' ([[body]] #2) has material = ..., a top-level key of the file that [[body]] does not take" \
         in said and "give its mass, inertia and centroid in its [[body]]" in said
     assert "move [[body]] below" not in said     # it is below them already
+
+
+# ------------------------------------------------------------------------------------ a port on the ground
+
+def test_a_port_on_a_fixed_body_is_refused_naming_the_port_and_the_body():
+    from flexdyn.mechanism import loads
+
+    text = LEVER + ('[[port]]\nname = "gp"\nbody = "ground"\nat = [-10, 0]\ndirection = [0, 1]\n'
+                    '[[actuator]]\nname = "stack"\nport = "gp"\nstiffness = "20 N/um"\n')
+    with pytest.raises(InputError) as error:
+        loads(text, source="m.toml")
+    said = str(error.value)
+    assert said.count("\n") == 0, said        # one problem: the port; the actuator is named in it
+    assert said.startswith("m.toml: port 'gp' (port #2): is on the fixed body 'ground': a force there goes into "
+                           "the ground and moves nothing") and "actuator 'stack' at it" in said
+    assert "moving bodies: lever" in said

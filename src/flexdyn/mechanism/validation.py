@@ -15,7 +15,8 @@ returns the problems as sentences; :func:`flexdyn.mechanism.load` raises them as
   ``tol = min(1e-6 m, 1e-4 of the drawing's size)``, and
   ``between`` names them in that order (a file may give either order: the loader orders them);
 - no body covers a hinge between its end faces (neck and notches stay free), hinges do not overlap each other;
-- ports and point masses lie on their body's outline; actuators act on moving bodies;
+- ports and point masses lie on their body's outline; ports (with the actuators and sensors at them) are on
+  moving bodies;
 - every moving body is connected to a fixed body through hinges, and has positive mass and inertia.
 
 Examples
@@ -553,6 +554,9 @@ def _check_points(ctx: _Context, drawn: _Drawn) -> list[str]:
                                 f"(bodies: {', '.join(bodies) or 'none'})")
                 continue
             body = bodies[item.body]
+            if kind == "port" and body.fixed:
+                problems.append(_grounded_port(ctx, item))
+                continue
             if body.name in drawn.names and geometry.locate(item.at, body.outline, body.holes,
                                                             ctx.tol) == "outside":
                 problems.append(f"{label(kind, item.name)}: at = {ctx.at(item.at)} is not on body "
@@ -562,10 +566,17 @@ def _check_points(ctx: _Context, drawn: _Drawn) -> list[str]:
             if item.port not in ports:
                 problems.append(f"{label(kind, item.name)}: port = {item.port!r} is not a port of this file "
                                 f"(ports: {', '.join(ports) or 'none'})")
-    for actuator in mech.actuators:
-        port = ports.get(actuator.port)
-        if port is not None and port.body in bodies and bodies[port.body].fixed:
-            problems.append(f"{label('actuator', actuator.name)}: acts at port {port.name!r} on the fixed "
-                            f"body {port.body!r}, where it can do nothing (actuators react on ground and "
-                            "drive a moving body)")
     return problems
+
+
+def _grounded_port(ctx: _Context, port) -> str:
+    """A port on a fixed body: a force there goes into the ground, its motion is zero (analyze printed a stiffness
+    of inf N/m, simulate zeros); the actuators and sensors at it are named."""
+    mech = ctx.mech
+    at_it = [f"{kind} {item.name!r}" for kind, items in (("actuator", mech.actuators), ("sensor", mech.sensors))
+             for item in items if item.port == port.name]
+    also = f"; {' and '.join(at_it)} at it would act on nothing" if at_it else ""
+    moving = ", ".join(b.name for b in mech.moving_bodies) or "none"
+    return (f"{ctx.label('port', port.name)}: is on the fixed body {port.body!r}: a force there goes into the "
+            f"ground and moves nothing, and the motion read there is zero{also}; put it on a moving body "
+            f"(moving bodies: {moving})")
