@@ -226,3 +226,15 @@ def test_a_port_on_a_fixed_body_is_refused_naming_the_port_and_the_body():
     assert said.startswith("m.toml: port 'gp' (port #2): is on the fixed body 'ground': a force there goes into "
                            "the ground and moves nothing") and "actuator 'stack' at it" in said
     assert "moving bodies: lever" in said
+
+
+# ------------------------------------------------------------------------------- coordinates in messages
+
+def test_message_coordinates_drop_the_round_off_of_a_rotation():
+    from flexdyn.mechanism import loads
+
+    # axis 90 deg: the leaf's end faces are at (5 mm cos 90 deg, -+5 mm) = (3.1e-19 m, -+5 mm), off both bodies.
+    with pytest.raises(InputError) as error:
+        loads(_with("at = [0, 0]\nprofile", 'at = [0, 0]\naxis = "90 deg"\nprofile'), source="m.toml")
+    said = str(error.value)
+    assert "(centre [0, -5] mm, 0.5 mm long, across the axis)" in said and "e-1" not in said, said

@@ -129,7 +129,10 @@ def grubler(mech: Mechanism) -> int:
 
 
 def _fmt_point(p, unit: str, scale: float) -> str:
-    return "[" + ", ".join(f"{c / scale:.6g}" for c in p) + f"] {unit}"
+    """``[x, y] unit`` to 6 digits, a coordinate below 1e-9 of the point's size (or of the unit) shown as 0: the
+    round-off of a rotation (cos 90 deg = 6.1e-17) is no position the drawing means."""
+    size = max([abs(float(c)) for c in p] + [scale])
+    return "[" + ", ".join(f"{(c / scale if abs(c) >= 1e-9 * size else 0.0):.6g}" for c in p) + f"] {unit}"
 
 
 def _region(body: Body):
