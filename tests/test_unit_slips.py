@@ -124,6 +124,17 @@ def test_a_bare_constant_a_solid_has_and_any_written_unit_pass(old, new):
     loads(_with(old, new), source="m.toml")
 
 
+def test_a_bare_plate_many_times_thicker_than_the_drawing_is_refused():
+    from flexdyn.mechanism import loads
+
+    # The drawing spans x -20..60 mm = 80 mm: 0.8 m is 10 times that (refused), 0.3 m 3.75 times (taken as given).
+    with pytest.raises(InputError, match=r"thickness = 0\.8 means 0\.8 m .* 10 times the drawing's size \(80 mm "
+                                         r"across\).* e\.g\. '0\.8 mm'"):
+        loads(_with('thickness = "8 mm"', "thickness = 0.8"), source="m.toml")
+    assert loads(_with('thickness = "8 mm"', "thickness = 0.3"), source="m.toml").thickness == 0.3
+    assert loads(_with('thickness = "8 mm"', 'thickness = "800 mm"'), source="m.toml").thickness == 0.8
+
+
 def test_overrides_and_python_materials_follow_the_rule():
     from flexdyn.materials import Material
     from flexdyn.mechanism import loads

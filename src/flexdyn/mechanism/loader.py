@@ -56,7 +56,7 @@ from pydantic import BaseModel, ValidationError
 
 from .. import hinges
 from ..errors import InputError
-from ..materials import PRESETS, Material, material
+from ..materials import PRESETS, Material, is_bare, material
 from ..outputs import read_text
 from ..units import to_si
 from . import geometry, schema, validation
@@ -799,6 +799,7 @@ def _build(doc: schema.Document, data: Mapping, source: str, where: str, unit: s
     mat, found = _material(doc.material)
     problems += found
     thickness = doc.plate.thickness
+    problems += _bare_plate_problems(data, thickness, doc.body, unit, scale)
 
     positions: dict[tuple[str, str], int] = {}
     for kind in schema.ARRAY_TABLES:
@@ -855,6 +856,31 @@ def _build(doc: schema.Document, data: Mapping, source: str, where: str, unit: s
             hinge = replace(hinge, between=order)
         ordered.append(hinge)
     return replace(mech, hinges=tuple(ordered)), problems
+
+
+#: A plate thickness without a unit of at least 0.1 m and this many times the drawing's size (its largest extent)
+#: was meant in mm: a monolithic flexure is cut from a plate thinner than, or a few times as thick as, its drawing
+#: is wide (a bare thickness over 1 m is refused whatever the drawing, by the schema).
+_BARE_PLATE_TO_DRAWING = 5.0
+_BARE_PLATE_CHECKED = 0.1
+
+
+def _bare_plate_problems(data: Mapping, thickness: float, bodies, unit: str, scale: float) -> list[str]:
+    """A bare plate thickness (m) over :data:`_BARE_PLATE_TO_DRAWING` times the drawing's size: a unit slip (the
+    schema refuses one over 1 m whatever the drawing)."""
+    plate = data.get("plate")
+    raw = plate.get("thickness") if isinstance(plate, Mapping) else None
+    outlines = [np.asarray(b.outline) for b in bodies if b.outline is not None]
+    if raw is None or not is_bare(raw) or not outlines:
+        return []
+    extent = float(np.ptp(np.vstack(outlines), axis=0).max())
+    if thickness < _BARE_PLATE_CHECKED or not 0 < extent < thickness / _BARE_PLATE_TO_DRAWING:
+        return []
+    shown = schema.show(raw) if not isinstance(raw, str) else raw.strip()
+    return [f"[plate]: thickness = {shown} means {thickness:g} m (bare numbers are SI), {thickness / extent:.3g} "
+            f"times the drawing's size ({extent / scale:.6g} {unit} across), and no flexure's plate is over "
+            f"{_BARE_PLATE_TO_DRAWING:g} times as thick as its drawing is wide; write it with its unit, e.g. "
+            f"'{shown} mm'"]
 
 
 def _unitless_noted(problems: list[str], data: Mapping, label: Callable[[str, str], str]) -> list[str]:
