@@ -293,8 +293,11 @@ def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, An
     its zone tangentially, leaving an element with a zero angle at the tangent point, where the displacement
     gradient evaluated at the node itself gave 27 MPa at 4 elements across the neck of a lever whose neck peak is
     12 MPa (bench/fem_neck_stress.py);
-    the section forces are the averages over a slice one neck thickness long centred on the thinnest section (N
-    and V are constant along an unloaded neck and M linear, so the average is the value at the centre).
+    the section forces are the averages over the slice of the neck symmetric about the thinnest section, the
+    whole neck for a symmetric notch (N and V are constant along an unloaded neck and M linear, so the average is
+    the value at the centre; the slice's length is the sum of its quadrature points' dA / h(x), the length they
+    cover: a slice one neck thickness long, used before, caught parts of elements and gave mirror-image leaves
+    of an XY stage moments 4 % apart at 4 elements across their neck, 0.01 % now).
     ``singular``: the peak is at a sharp re-entrant corner, where a leaf meets a body taller than it is thick;
     the elastic stress there is singular and the FE peak grows without bound as the mesh is refined (a leaf
     parallelogram, l 4 mm, t 0.5 mm: 48, 60, 81, 102 MPa at 2, 4, 8, 16 elements across the neck, while the
@@ -402,25 +405,27 @@ def _linear_extrapolation(fmesh: FEMesh, intorder: int) -> np.ndarray:
 
 
 def _section_forces(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, zone) -> tuple[float, float, float]:
-    """Bending moment (N m), axial and shear force (N) at the thinnest section: averages over a slice one neck
-    thickness long centred on it."""
+    """Bending moment (N m) at the thinnest section, axial and shear force (N): averages over the slice of the
+    neck symmetric about that section (see :func:`neck_stresses`)."""
     scale = model.thickness if model.dim == 2 else 1.0
+    depth = 1.0 if model.dim == 2 else model.thickness  # 3D: dx is a volume, b thick
     thinnest = zone.x[zone.h <= zone.t_min * (1 + 1e-9)]
     centre = float(thinnest.min() + thinnest.max()) / 2  # a flat neck (leaf): its middle, not its first abscissa
-    moment = axial = shear = 0.0
+    half = zone.length / 2 - abs(centre)  # every cut |x| < l/2 crosses the whole ligament, and the neck alone
+    c, s = np.cos(zone.axis), np.sin(zone.axis)
+    R = np.array([[c, s], [-s, c]])
+    moment = axial = shear = length = 0.0
     for _, _, grad, dx, x in element_fields(model, u_nodal, elements):
-        sigma = stress_tensor(model, grad)
-        c, s = np.cos(zone.axis), np.sin(zone.axis)
-        R = np.array([[c, s], [-s, c]])
-        local_sigma = np.einsum("ij,...jk,lk->...il", R, sigma[..., :2, :2], R)
+        local_sigma = np.einsum("ij,...jk,lk->...il", R, stress_tensor(model, grad)[..., :2, :2], R)
         loc = local_coordinates(zone, x.reshape(-1, x.shape[-1]))
-        inside = np.abs(loc[:, 0] - centre) <= zone.t_min / 2
-        w = scale * dx.ravel()[inside] / zone.t_min  # volume average over the slice: a section integral
+        inside = np.abs(loc[:, 0] - centre) <= half
+        area, xl, yl = dx.ravel()[inside], loc[inside, 0], loc[inside, 1]
         sxx, txy = local_sigma[..., 0, 0].ravel()[inside], local_sigma[..., 0, 1].ravel()[inside]
-        axial += float(np.sum(w * sxx))
-        moment -= float(np.sum(w * sxx * loc[inside, 1]))
-        shear += float(np.sum(w * txy))
-    return moment, axial, shear
+        axial += scale * float(np.sum(area * sxx))
+        moment -= scale * float(np.sum(area * sxx * yl))
+        shear += scale * float(np.sum(area * txy))
+        length += float(np.sum(area / zone.thickness(xl))) / depth  # the slice's length, as its points cover it
+    return moment / length, axial / length, shear / length
 
 
 def face_moment_loads(fmesh: FEMesh, face_nodes: np.ndarray, centre, normal, moment: float,
