@@ -877,7 +877,7 @@ def misplaced_keys(data: Any) -> list[str]:
             for k in entry:
                 if k not in top or k in allowed:
                     continue
-                if k in data or number < len(entries):  # the file has the key already, or it is mid-array
+                if allowed and (k in data or number < len(entries)):  # the file has it, or it is mid-array
                     named = entry.get("name") if isinstance(entry.get("name"), str) else None
                     messages.append(_per_entry_key(k, f"{key} {named!r} ({where})" if named else where, header,
                                                    allowed))
@@ -902,5 +902,6 @@ _PER_ENTRY = {
 def _per_entry_key(key: str, where: str, header: str, allowed: set[str]) -> str:
     """A top-level key given to one entry (an array entry that is not the last, or a key the file has already):
     the entry's own value was meant, and the entry has no such key."""
-    rule = _PER_ENTRY.get(key, f"the keys of {header} are: {', '.join(sorted(allowed))}")
+    keys = f"the keys of {header} are: {', '.join(sorted(allowed))}"
+    rule = _PER_ENTRY.get(key, keys) if header.startswith("[[") else keys
     return f"{where} has {key} = ..., a top-level key of the file that {header} does not take: {rule}"
