@@ -201,3 +201,14 @@ def test_the_python_api_names_its_parameter_for_the_same_refusal():
     model = prb.build(load_example("single-hinge-lever"), hinge_model="compliance")
     with pytest.raises(InputError, match=r"build it with hinge_model='prb'"):
         simulate_ports(model, [Excitation("step", "tip", 1.0)], samples=50, nonlinear=True)
+
+
+def test_the_amplifier_table_of_docs_prb():
+    # docs/prb.md ("When the PRB model is not enough") quotes pins -> compliance from these warnings
+    quoted = {MECHANISMS / "piezo-amplifier-1-5.toml": ("2250 -> 993 Hz", "1.602 MN/m -> 257.2 kN/m"),
+              "bridge-amplifier": ("1771 -> 1205 Hz", "475.9 kN/m -> 202.1 kN/m"),
+              MECHANISMS / "half-bridge-leaves.toml": ("2643 -> 1695 Hz", "565.2 kN/m -> 142.4 kN/m")}
+    for source, (mode, stiff) in quoted.items():
+        mech = load_example(source) if isinstance(source, str) else load(source)
+        text = " ".join(prb.analyze(mech).warnings)
+        assert mode in text and stiff in text, source
