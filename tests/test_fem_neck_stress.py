@@ -82,7 +82,7 @@ def test_the_peak_under_shear_is_at_the_neck_converges_and_matches_the_closed_fo
         # notch's end, x = 1.5 mm, where h = 3.3 mm (circle) or 1.9 mm
         assert h < 1.3 * zone.t_min and abs(abs(y) - h / 2) < 0.02 * h
         assert not neck["singular"] and st.hinge_stresses["flexure"] == neck["von_mises"]
-        # FE over the closed form with K_t: measured 1.04-1.14 here and 1.06-1.12 on the H28 levers (the closed
+        # FE over the closed form with K_t: measured 1.08-1.11 here and on the H28 levers (the closed
         # form's K_t is for pure bending; under shear the peak sits off-centre, where the flank's curvature and the
         # shear stress add to it); the artefact was 2.3-5.0 times the closed form
         assert 1.0 < neck["von_mises"] / neck["closed_form"] < 1.2
