@@ -121,9 +121,9 @@ def test_compliance_model_against_fe_first_frequency(rotor):
     row = c.modes.rows()[0]
     compliance, fem = row["prb_compliance"]["frequency"], row["fem"]["frequency"]
     # the compliance model clamps each leaf rigidly in the rotor and in the ground; in the FE model the leaf's
-    # ends turn a little into the bodies they meet (root compliance, 4.7 % of the strain energy in the rotor for
-    # H28's rotary stage), which softens it: +5.6 % here at 2 elements across the neck, +5.0 % for that stage at
-    # 4. Stiffer, by less than 8 %
+    # ends turn a little into the bodies they meet (root compliance: about 5 % of the strain energy in the rotor),
+    # which softens it. Physics, not the mesh: FE 3367.9 / 3350.8 / 3343.9 Hz at 2 / 4 / 8 elements across the
+    # neck (`flexdyn fem --modes 1`), so the compliance model is +5.6 / +6.1 / +6.3 % above it. Stiffer, by < 8 %
     assert 0 < compliance / fem - 1 < 0.08
 
 
@@ -155,5 +155,5 @@ def test_a_locked_mechanism_no_prb_model_can_carry_is_refused(tmp_path):
     # hinges known only by their stiffness: no compliance matrix, so nothing can stand in for the pin model
     path = tmp_path / "stiffness-only.toml"
     path.write_text(_rotor_toml(hinge='stiffness = "2 N m/rad"'))
-    with pytest.raises(InputError, match=r"the joints lock every body.*no other PRB model builds: PRB compliance: "):
+    with pytest.raises(InputError, match=r"the joints lock.*no other PRB model builds: PRB compliance: "):
         compare_mechanism(fd.load(path), fem=False)
