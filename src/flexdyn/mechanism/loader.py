@@ -405,14 +405,14 @@ def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: s
 
 def _bare_coordinate_overrides(overrides: Mapping[str, Any] | None, option: str | None, data: Mapping,
                                where: str) -> list[str]:
-    """A note for each override that set a coordinate to a bare number (SI: metres, where the file's own bare
-    coordinates are in its length_unit), for the messages of a description that then fails its checks."""
+    """A note for each override that set a coordinate to a bare number over 1 m (SI: metres, where the file's own
+    bare coordinates are in its length_unit), for the messages of a description that then fails its checks."""
     unit = data.get("length_unit", "mm") if isinstance(data.get("length_unit", "mm"), str) else "mm"
     notes = []
     for name, value in (overrides or {}).items():
         keys = [part for part in str(name).split(".") if not part.lstrip("-").isdigit()]
         number = _bare_number(value)
-        if keys and keys[-1] in COORDINATE_KEYS and number is not None:
+        if keys and keys[-1] in COORDINATE_KEYS and number is not None and abs(number) > 1.0:
             label = f"{option} {name}={value}" if option else f"overrides[{name!r}] = {value!r}"
             notes.append(f"{where}: note: {label} is {number:g} m: a bare number given as an override is SI "
                          f"(metres for a coordinate), while the file's bare coordinates are in its length_unit; "
