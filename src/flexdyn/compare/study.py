@@ -453,20 +453,21 @@ def compare_mechanism(mechanism, measured=(), *, fem: bool = True, fem_3d: bool 
 def _prb_models(mechanism, hinge_model: str | None, say) -> tuple[dict, dict, dict]:
     """The PRB models with pin and compliance hinges and their modes: ``(models, modal, skipped)``.
 
-    A pin model that does not build (joints that lock as pins: a rotor on three radial leaves, a leaf XY stage)
-    is skipped when another PRB model builds, which then carries the study; with neither, the PRB model with FE
-    hinges is tried (when asked for) before the pin model's error is raised."""
+    When the joints lock as pins (a rotor on three radial leaves, a leaf XY stage: the pin model has no motion),
+    the pin model is skipped and the compliance model carries the study; without it, the PRB model with FE hinges
+    (when asked for); with neither, the pin model's error is raised with the others' reasons. Any other error of
+    the pin model is raised as it is."""
     from .. import prb
 
     models, modal, skipped = {}, {}, {}
     try:
         models["prb"] = prb.build(mechanism, hinge_model="prb")
-        modal["prb"] = prb.modal(models["prb"])
     except InputError as error:
-        models.pop("prb", None)
+        if "lock" not in str(error):  # prb.build: "the joints lock every body (0 degrees of freedom)"
+            raise
         pin_error = error
     else:
-        pin_error = None
+        modal["prb"], pin_error = prb.modal(models["prb"]), None
     _prb_compliance(mechanism, models, modal, skipped)
     if pin_error is None:
         return models, modal, skipped
@@ -476,15 +477,9 @@ def _prb_models(mechanism, hinge_model: str | None, say) -> tuple[dict, dict, di
         others = "; ".join(f"{prb_label(name)}: {reason}" for name, reason in skipped.items())
         raise InputError(f"{pin_error}" + (f" (and no other PRB model builds: {others})" if others else ""),
                          parameter=pin_error.parameter)
-    return models, modal, {"prb": _pin_reason(mechanism, pin_error, next(iter(models))), **skipped}
-
-
-def _pin_reason(mechanism, error: InputError, source: str) -> str:
-    """Why the pin model is skipped, and which PRB model carries the study instead."""
-    text = str(error).removeprefix(f"mechanism '{mechanism.name}': ")
-    if "lock" in text:  # prb.build: "the joints lock every body (0 degrees of freedom)"
-        return f"the joints lock as pins: a pin model has no motion; the {prb_label(source)} model carries it"
-    return f"{text}; the {prb_label(source)} model carries the study"
+    carrier = prb_label(next(iter(models)))
+    reason = f"the joints lock as pins: a pin model has no motion; the {carrier} model carries it"
+    return models, modal, {"prb": reason, **skipped}
 
 
 def _reference_notes(source: str) -> list[str]:
