@@ -155,6 +155,18 @@ def test_overrides_and_python_materials_follow_the_rule():
     assert Material.from_quantities("x", E=71.7e9, nu=0.33, rho="2.81 g/cm^3").rho == pytest.approx(2810.0)
 
 
+
+def test_the_hinge_command_judges_a_bare_yield_strength(capsys):
+    # flexdyn hinge --material 7075 --yield-strength 503 was 503 Pa silently (the stroke then ~1e-6 of the real one)
+    from flexdyn.cli import main
+
+    argv = ["hinge", "circular", "--R", "2mm", "--t", "0.4mm", "--b", "7mm", "--material", "7075", "--json"]
+    assert main([*argv, "--yield-strength", "503"]) == 2
+    assert "--yield-strength: yield_strength = 503 has no unit" in capsys.readouterr().err
+    for written in ("503 MPa", "503e6"):
+        assert main([*argv, "--yield-strength", written]) == 0
+        assert '"yield_strength": 503000000.0' in capsys.readouterr().out
+
 # ------------------------------------------------------------------------------------------ bare angles
 
 @pytest.mark.parametrize(("old", "new", "said"), [

@@ -27,7 +27,7 @@ from rich.markup import escape
 
 from ..errors import InputError
 from ..hinges import PROFILE_TYPES, HingeEvaluation, evaluate, make_profile
-from ..materials import Material, material
+from ..materials import Material, bare_constant_problem, is_bare, material
 from ..units import to_si
 from ._common import console, print_json
 from ._stages import stage_clock
@@ -75,8 +75,7 @@ def _material(name, E, nu, yield_strength) -> tuple[Material, list[str]]:
     if name is not None:
         chosen = material(name, field="--material", other="give --E (and --nu, --yield-strength)")
         if yield_strength is not None:
-            chosen = Material(chosen.name, chosen.E, chosen.nu, chosen.rho,
-                              float(to_si(yield_strength, "Pa", name="--yield-strength")),
+            chosen = Material(chosen.name, chosen.E, chosen.nu, chosen.rho, _yield_strength(yield_strength),
                               chosen.source + "; yield strength given by the user")
         return chosen, notes
     if nu is None:
@@ -84,6 +83,15 @@ def _material(name, E, nu, yield_strength) -> tuple[Material, list[str]]:
         nu = 0.3
     chosen = Material.from_quantities("given by --E/--nu", E=E, nu=nu, yield_strength=yield_strength)
     return chosen, notes
+
+
+def _yield_strength(written) -> float:
+    """``--yield-strength`` in Pa; a bare number no material has (below 1 MPa: '503' meant MPa) is refused."""
+    value = float(to_si(written, "Pa", name="--yield-strength"))
+    problem = bare_constant_problem("yield_strength", value, written) if is_bare(written) else None
+    if problem:
+        raise InputError(f"--yield-strength: {problem}", parameter="yield_strength")
+    return value
 
 
 def _profile(profile_type: str, geometry: dict):
