@@ -138,6 +138,7 @@ def test_report_names_the_compliance_model_as_the_reference(rotor, tmp_path):
     assert not re.search(r"<td[^>]*>\s*nan\s*</td>", html)  # no cell of a model that did not run
     for name in ("frequencies", "prb-modes", "fem-modes", "frf", "velocity", "dynamic-errors"):
         assert (tmp_path / "figures" / f"{name}.svg").is_file(), name
+    assert "Mode shapes, PRB (3-DOF compliance elements)" in (tmp_path / "figures" / "prb-modes.svg").read_text()
     data = json.loads((tmp_path / "results.json").read_text())
     assert set(data["skipped"]) == {"prb"} and data["statics"]["load"]["port"] == "rim"
     assert np.all(np.isfinite(data["frf"]["magnitude"]["prb_compliance"]))

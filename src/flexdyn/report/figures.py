@@ -547,7 +547,7 @@ def prb_mode_shape_figure(model, modal, modes: int = 3, fig=None):
                 ax.fill(*(outline * _MM).T, facecolor="0.85", edgecolor="0.4", hatch="///", lw=0.6)
         _label_shape_axes(ax, i == 0)
         ax.set_title(f"mode {i + 1}: {_hz(modal.frequencies[i])} Hz", fontsize=9)
-    source = SOURCE_NAMES.get(modal.model, f"PRB ({modal.model})")
+    source = SOURCE_NAMES.get(modal.model.replace("-", "_"), f"PRB ({modal.model})")  # "prb-compliance"
     fig.suptitle(f"Mode shapes, {source}\ndashed at rest, blue displaced (exaggerated)", fontsize=9)
     return fig
 
