@@ -112,3 +112,68 @@ def test_hinge_dampers_left_out_of_the_fe_model_are_said():
     undamped = fd.mechanism.loads(LEVER.format(profile=PROFILES["circular"][0], half=1.5), source="plain.toml")
     assert not [a for a in fd.fem.build(undamped, fd.fem.mesh(undamped, elements_across_neck=2)).assumptions
                 if "hinge dampers" in a]
+
+
+# a stiff lever (10 mm tall) on one circular hinge, with a point mass at its tip that has an inertia of its own
+STIFF_LEVER = """
+name = "stiff lever with a rotating payload"
+length_unit = "mm"
+material = "Al 7075-T6"
+
+[plate]
+thickness = "5 mm"
+
+[[body]]
+name = "ground"
+fixed = true
+outline = [[-12, -8], [-1.5, -8], [-1.5, 8], [-12, 8]]
+
+[[body]]
+name = "arm"
+outline = [[1.5, -5], [30, -5], [30, 5], [1.5, 5]]
+
+[[hinge]]
+name = "flexure"
+between = ["ground", "arm"]
+at = [0, 0]
+axis = "0 deg"
+profile = { type = "circular", R = "1.5 mm", t = "0.3 mm" }
+
+[[point_mass]]
+name = "payload"
+body = "arm"
+at = [25, 0]
+mass = "2 g"
+inertia = "{inertia} kg m^2"
+"""
+
+
+def test_a_point_mass_inertia_enters_the_fe_as_in_the_prb():
+    """The first mode is the arm rotating on its hinge: f^2 = K / (2 pi)^2 / (J_0 + J), so
+    (f(0) / f(J))^2 - 1 = J / J_0, whatever K is. The FE's ratio must be the PRB's (J_0: the rigid arm and the
+    payload's m d^2 about the hinge) within 2 %: the arm is not quite rigid and turns about a point near, not at,
+    the notch centre (measured 0.04 % at 2 and 4 across). Before, the FE dropped J: ratio 0."""
+    mechs = {j: fd.mechanism.loads(STIFF_LEVER.replace("{inertia}", j), source=f"J{j}.toml") for j in ("0", "1e-5")}
+    fmesh = fd.fem.mesh(mechs["0"], elements_across_neck=2)  # the inertia does not change the mesh
+    models = {j: fd.fem.build(mech, fmesh) for j, mech in mechs.items()}
+    fe = {j: fd.fem.modal(model, n_modes=1).frequencies[0] for j, model in models.items()}
+    pin = {j: fd.prb.modal(fd.prb.build(mech), n_modes=1).frequencies[0] for j, mech in mechs.items()}
+    j0 = fd.prb.build(mechs["0"]).M[0, 0]  # kg m^2 about the hinge
+    assert (pin["0"] / pin["1e-5"]) ** 2 - 1 == pytest.approx(1e-5 / j0, rel=1e-6)  # the PRB: exactly J / J_0
+    assert (fe["0"] / fe["1e-5"]) ** 2 - 1 == pytest.approx(1e-5 / j0, rel=0.02)
+    assert any("own inertia" in a for a in models["1e-5"].assumptions)
+    assert not any("own inertia" in a for a in models["0"].assumptions)
+    assert not any("inertia is neglected" in a for a in models["1e-5"].assumptions)
+
+
+@pytest.mark.skipif(fd.fem.calculix.ccx_path() is None, reason="CalculiX (ccx) not installed")
+def test_the_point_mass_inertia_matches_calculix_on_the_same_mesh(tmp_path):
+    """The deck carries J as a mass on a node tied (*EQUATION) to the same fitted rotation: CalculiX's first
+    frequencies on the same mesh within 1e-3 (measured 1e-4 to 4e-4, as without J, tests/test_fem_calculix.py)."""
+    mech = fd.mechanism.loads(STIFF_LEVER.replace("{inertia}", "1e-5"), source="J.toml")
+    model = fd.fem.build(mech, fd.fem.mesh(mech, elements_across_neck=2))
+    ours = fd.fem.modal(model, n_modes=2).frequencies
+    check = fd.fem.calculix.cross_check_modal(model, ours, tmp_path, n_modes=2)
+    assert check["max_relative_difference"] < 1e-3
+    without = fd.mechanism.loads(STIFF_LEVER.replace("{inertia}", "0"), source="J0.toml")
+    assert ours[0] < 0.5 * fd.fem.modal(fd.fem.build(without, model.mesh), n_modes=1).frequencies[0]  # J acts

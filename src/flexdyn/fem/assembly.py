@@ -101,6 +101,10 @@ class FEModel:
         For the lumped masses that move along one axis only (actuators' moving masses, keyed
         ``"actuator:<name>"`` as in ``lumped_masses``): the unit direction (3 components); the mass matrix holds
         ``m d d^T`` on the node's DOFs. The other lumped masses act in every direction.
+    rotary_inertias : dict of str to (ndarray, ndarray, float)
+        Every point mass with an inertia of its own: the DOFs (int) of the nodes of the largest element at its node,
+        the row t of the least-squares rigid rotation of those nodes (theta = t . u, rad/m) and the inertia J
+        (kg m^2); the mass matrix holds ``J t t^T`` on those DOFs.
     springs : dict of str to (int, ndarray, float)
         Actuators: node, unit direction (3 components) and stiffness (N/m) of a spring to ground.
     assumptions : tuple of str
@@ -123,6 +127,7 @@ class FEModel:
     assumptions: tuple[str, ...] = ()
     details: dict[str, Any] = field(default_factory=dict)
     mass_directions: dict[str, np.ndarray] = field(default_factory=dict)
+    rotary_inertias: dict[str, tuple[np.ndarray, np.ndarray, float]] = field(default_factory=dict)
 
     @property
     def ndof(self) -> int:
@@ -393,6 +398,9 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
     lumped = _lumped_masses(mech, fmesh)
     directions = _moving_mass_directions(mech, lumped)
     M = _with_lumped_masses(M, fmesh.dim, lumped, directions)
+    inertias = _rotary_inertias(mech, fmesh)
+    for dofs, t, inertia in inertias.values():
+        M = _add_entries(M, np.repeat(dofs, dofs.size), np.tile(dofs, dofs.size), inertia * np.outer(t, t).ravel())
     springs = _actuator_springs(mech, fmesh)
     K = _with_springs(K, fmesh.dim, springs)
     held = np.zeros(K.shape[0], dtype=bool)
@@ -404,7 +412,7 @@ def build(mech, fmesh: FEMesh, idealization: str = "plane-stress",
     report("assembly", 1.0)
     return FEModel(fmesh, K, M, free, K_free, M_free, idealization, mech.material, float(mech.thickness),
                    lumped, springs, _assumptions(mech, fmesh, idealization, intorder, springs, directions),
-                   {"element": _ELEMENT_NAME[fmesh.cell_type], "intorder": intorder}, directions)
+                   {"element": _ELEMENT_NAME[fmesh.cell_type], "intorder": intorder}, directions, inertias)
 
 
 _ELEMENT_NAME = {"triangle6": "P2 isoparametric (scikit-fem)", "tetra10": "P2 isoparametric (scikit-fem)",
@@ -463,6 +471,9 @@ def _assumptions(mech, fmesh: FEMesh, idealization: str, intorder: int, springs,
                         "slowly without bound as the mesh is refined: the frequencies of a mode the actuator "
                         "stiffens converge slowly (a new user's amplifier: -0.2 % per halving of the body size), "
                         "so compare two mesh sizes before trusting their last digits",)
+    if any(pm.inertia > 0 for pm in mech.point_masses):
+        assumptions += ("a point mass's own inertia J about its centre: J (t . u')^2 / 2 of kinetic energy, t . u "
+                        "the least-squares rigid rotation of the nodes of the largest element at its node",)
     dampers = [f"'{h.name}' {h.damping:g} N m s/rad" for h in mech.hinges if h.damping]
     if dampers:
         assumptions += (f"hinge dampers ({', '.join(dampers)}) are not in the FE model: its damping ratios come "
@@ -533,6 +544,33 @@ def _lumped_masses(mech, fmesh: FEMesh) -> dict[str, tuple[int, float]]:
         if act.moving_mass > 0:
             out[f"actuator:{act.name}"] = (_port_node(mech, fmesh, act), float(act.moving_mass))
     return out
+
+
+def _rotary_inertias(mech, fmesh: FEMesh) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
+    """For every point mass with an inertia J > 0: the in-plane DOFs of the nodes of the largest element at its node,
+    the row t of their least-squares rigid rotation about z (theta = t . u) and J, so that its kinetic energy is
+    J (t . u')^2 / 2 (the mass itself stays lumped at the node)."""
+    out = {}
+    dim = fmesh.dim
+    for pm in mech.point_masses:
+        if not pm.inertia > 0:
+            continue
+        node = _point_node(fmesh, pm.name)
+        # the largest element at the node: its nodes share it, so J t t^T stays in the pattern of K (CalculiX's
+        # mass matrix must, and the sum of a few entries is in place)
+        around = np.flatnonzero(np.any(fmesh.cells == node, axis=1))
+        nodes = fmesh.cells[around[int(np.argmax([_extent(fmesh.nodes[fmesh.cells[e]]) for e in around]))]]
+        r = fmesh.nodes[nodes, :2] - fmesh.nodes[nodes, :2].mean(axis=0)
+        t = np.column_stack([-r[:, 1], r[:, 0]]) / float(np.sum(r * r))  # as fem.static.section_rotation
+        dofs = (dim * nodes[:, None] + np.arange(2)).ravel()
+        out[pm.name] = (dofs, t.ravel(), float(pm.inertia))
+    return out
+
+
+def _extent(points: np.ndarray) -> float:
+    """Sum of the squared distances of ``points`` from their centroid (m^2): the conditioning of their fitted
+    rotation."""
+    return float(np.sum((points[:, :2] - points[:, :2].mean(axis=0)) ** 2))
 
 
 def _moving_mass_directions(mech, lumped: dict[str, tuple[int, float]]) -> dict[str, np.ndarray]:

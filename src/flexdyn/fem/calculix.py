@@ -207,7 +207,7 @@ def write_deck(model: FEModel, path: str | Path, analysis: str = "modal", n_mode
     if analysis not in ("modal", "static"):
         raise InputError(f"CalculiX analysis '{analysis}': must be modal or static", parameter="analysis")
     layout = _Layout.of(model)
-    extras = _mass_block(layout) + _spring_block(layout)
+    extras = _mass_block(layout) + _spring_block(layout) + _inertia_block(layout)
     lines = [*_mesh_lines(layout, element), *_material_lines(layout), *extras.lines, *_boundary_lines(layout, extras),
              *_step_lines(layout, analysis, n_modes, loads, print_nodes)]
     path = Path(path)
@@ -250,7 +250,7 @@ def write_motion_deck(model: FEModel, path: str | Path, nodes, motions, held=Non
     element = _element_type(model)
     nodes = np.asarray(nodes, dtype=int)
     layout = _Layout.of(model)
-    extras = _mass_block(layout) + _spring_block(layout)
+    extras = _mass_block(layout) + _spring_block(layout) + _inertia_block(layout)
     lines = [*_mesh_lines(layout, element), *_material_lines(layout), *extras.lines, *_boundary_lines(layout, extras)]
     for component, held_nodes in (held or {}).items():
         lines += [f"{int(n) + 1}, {int(component) + 1}, {int(component) + 1}" for n in held_nodes]
@@ -369,6 +369,26 @@ def _spring_block(layout: _Layout) -> _Block:
                          f"*ELEMENT, TYPE=SPRINGA, ELSET=ES{k + 1}", f"{first_elem + k}, {ground}, {carrier}",
                          f"*SPRING, ELSET=ES{k + 1}", "", f"{stiffness * layout.scale:.12e}",
                          f"** actuator {name}"), ground=(ground,))
+    return block
+
+
+def _inertia_block(layout: _Layout) -> _Block:
+    """Every point mass's own inertia J as a MASS element J on a carrier node whose DOF 1 is the rigid rotation
+    t . u of the nodes around the point mass (an *EQUATION, 4 terms a line), its DOFs 2-3 held: kinetic energy
+    J (t . u')^2 / 2, as ``J t t^T`` in flexdyn's mass matrix."""
+    model = layout.model
+    first_node = layout.n_nodes + len(model.lumped_masses) + 2 * len(model.springs) + 1
+    first_elem = layout.n_elements + len(model.lumped_masses) + len(model.springs) + 1
+    block = _Block(())
+    for k, (name, (dofs, t, inertia)) in enumerate(getattr(model, "rotary_inertias", {}).items()):
+        carrier, eid = first_node + k, first_elem + k
+        terms = [(carrier, 1, 1.0)] + [(int(d) // layout.dim + 1, int(d) % layout.dim + 1, -float(c))
+                                       for d, c in zip(dofs, t, strict=True) if abs(c) > 1e-9 * np.max(np.abs(t))]
+        rows = [", ".join(f"{n}, {c}, {v:.16g}" for n, c, v in terms[i:i + 4]) for i in range(0, len(terms), 4)]
+        at = layout.pad[model.mesh.points[name]]
+        block += _Block(("*NODE", f"{carrier}, {_fmt(at)}", "*EQUATION", str(len(terms)), *rows,
+                         f"*ELEMENT, TYPE=MASS, ELSET=EJ{k + 1}", f"{eid}, {carrier}", f"*MASS, ELSET=EJ{k + 1}",
+                         f"{inertia * layout.scale:.12e}", f"** inertia of {name}"), axial=(carrier,))
     return block
 
 

@@ -276,6 +276,9 @@ def _lumped_energies(model: FEModel, u_nodal: np.ndarray) -> tuple[dict[str, flo
         d = model.mass_directions.get(name)
         moved = float(u_nodal[node] @ u_nodal[node]) if d is None else float(d[: model.dim] @ u_nodal[node]) ** 2
         masses[name] = 0.5 * m * moved
+    flat = np.asarray(u_nodal).reshape(-1)
+    for name, (dofs, t, inertia) in getattr(model, "rotary_inertias", {}).items():  # a point mass's own J
+        masses[name] = masses.get(name, 0.0) + 0.5 * inertia * float(t @ flat[dofs]) ** 2
     return springs, masses
 
 

@@ -267,8 +267,6 @@ def _mesh_assumptions(mech: Mechanism, n_cells: int, sizes: _Sizes, dim: int, re
     )
     if retried:
         assumptions += (f"mesh: gmsh failed first ({'; '.join(retried)}); the next option worked",)
-    if any(pm.inertia > 0 for pm in mech.point_masses):
-        assumptions += ("point masses are lumped at their points; their own rotational inertia is neglected",)
     return assumptions
 
 
