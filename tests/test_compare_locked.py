@@ -92,6 +92,10 @@ def test_the_pin_model_is_skipped_and_the_compliance_model_carries_the_study(rot
     assert c.dynamics[0].fem is not None and c.dynamics[0].fem_mode == 1
     assert list(c.details["statics"]["sources"]) == ["prb_compliance", "fem"]
     assert c.details["energy"]["prb_compliance"]  # the compliance modes' energy shares beside the FE ones
+    # the translation modes stretch the leaves (FE: almost all axial), which the compliance elements have: no
+    # warning about the pin model's rigid necks, as it is not compared; the bodies' rule still applies
+    warnings = [w for lines in c.details["energy"]["warnings"] for w in lines]
+    assert warnings and not any("pin model" in w for w in warnings), warnings
     assert c.modes.rows()[0]["mac"] > 0.95  # the compliance-FE pair of the rotation mode, by shape
 
 

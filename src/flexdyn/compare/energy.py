@@ -48,12 +48,12 @@ def _percent(x: float) -> str:
     return f"{100 * x:.2g} %"
 
 
-def energy_warnings(energy: ModeEnergy, label: str) -> list[str]:
+def energy_warnings(energy: ModeEnergy, label: str, pin: bool = True) -> list[str]:
     """The sentences the two rules of the module give for one mode's energy shares.
 
     The bodies holding more than :data:`BODY_SHARE` of the strain energy (the links are not rigid), and each
     hinge holding more than :data:`HINGE_SHARE` of it with less than ``BENDING_SHARE`` of its own in bending
-    (it works axially or in shear, which a revolute PRB hinge does not).
+    (it works axially or in shear, which a revolute PRB hinge does not; checked only with ``pin``).
 
     Parameters
     ----------
@@ -61,6 +61,10 @@ def energy_warnings(energy: ModeEnergy, label: str) -> list[str]:
         The shares of one mode (:func:`flexdyn.fem.energy.mode_energy`, or :func:`prb_mode_energy`).
     label : str
         Names the mode at the start of each sentence, e.g. "FE mode 2 (1234 Hz)".
+    pin : bool
+        The pin PRB model is compared: the hinge rule applies. Without it (joints that lock as pins, the
+        compliance model in its place) only the bodies' rule does: the compliance elements have the axial and
+        shear compliance.
 
     Returns
     -------
@@ -75,7 +79,7 @@ def energy_warnings(energy: ModeEnergy, label: str) -> list[str]:
         lines.append(f"{label}: the bodies hold {_percent(bodies)} of the strain energy ("
                      + ", ".join(f"{b} {_percent(v)}" for b, v in named)
                      + "): the links are not rigid, the PRB premise fails there")
-    for hinge, share in energy.hinges.items():
+    for hinge, share in energy.hinges.items() if pin else ():
         kinds = energy.hinge_kinds.get(hinge)
         if kinds is None or share <= HINGE_SHARE or kinds["bending"] >= BENDING_SHARE:
             continue
@@ -174,15 +178,16 @@ def energy_study(models: dict, modal: dict, count: int | None = None) -> dict:
     -------
     dict
         ``{"source": FE source, "fem": [ModeEnergy], "prb": [ModeEnergy], "prb_compliance": [...],
-        "warnings": [[str] per FE mode]}``; empty when no FE model ran.
+        "warnings": [[str] per FE mode]}`` (the hinge rule of :func:`energy_warnings` only when the pin model
+        ``prb`` is among the models); empty when no FE model ran.
     """
     source = _fem_source(modal)
     if source is None or source not in models or modal[source].shapes is None:
         return {}
     fe = modal_energies(models[source], modal[source], count)
     out = {"source": source, "fem": fe,
-           "warnings": [energy_warnings(e, f"FE mode {k + 1} ({modal[source].frequencies[k]:.5g} Hz)")
-                        for k, e in enumerate(fe)]}
+           "warnings": [energy_warnings(e, f"FE mode {k + 1} ({modal[source].frequencies[k]:.5g} Hz)",
+                                        pin="prb" in models) for k, e in enumerate(fe)]}
     for name in ("prb", "prb_compliance"):
         if name in models and name in modal and modal[name].shapes is not None \
                 and models[name].hinge_model != "lumped":
