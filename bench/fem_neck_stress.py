@@ -6,14 +6,21 @@ leaf, whose sharp root corners are singular: its stress is the closed form), at 
 neck: the FE peak von Mises stress (``fem.static``'s, extrapolated from the quadrature points), where it is, the
 closed form from the FE section forces (K_t on the bending), and, beside it, the peak of the displacement gradient
 evaluated at the elements' own nodes (the evaluation used before, which a zero-angle element at the notch's end
-spoils).
+spoils), and CalculiX's nodal stress on the same mesh at 2 and 4 across (extrapolated from its integration
+points and averaged over the elements at each node), when ``ccx`` is installed.
 
 Run: ``python bench/fem_neck_stress.py`` (about a minute on one core).
 """
 
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
 import numpy as np
 
 import flexdyn as fd
+from flexdyn.fem import calculix
 from flexdyn.fem.energy import element_fields, stress_tensor
 from flexdyn.fem.geometry import hinge_zone, local_coordinates
 from flexdyn.fem.static import neck_stresses, von_mises
@@ -77,10 +84,42 @@ def node_gradient_peak(model, u, hinge):
     return best / 1e6, np.round(where * 1e3, 2)
 
 
+def calculix_peak(model, hinge, port, workdir):
+    """CalculiX's nodal stress on the same mesh (integration-point stresses extrapolated to the nodes and averaged
+    over the elements there, the .frd's STRESS block of ``*EL FILE, S``) under 1 N at ``port``: its largest von
+    Mises stress over the same nodes as flexdyn's peak, MPa, and where it is, mm."""
+    fmesh = model.mesh
+    node = fmesh.points[port]
+    direction = np.asarray(model.mesh.mechanism.port(port).direction, dtype=float)
+    deck = calculix.write_deck(model, Path(workdir) / "s.inp", analysis="static",
+                               loads={node: direction / np.linalg.norm(direction)})
+    deck.write_text(deck.read_text().replace("*END STEP", "*EL FILE\nS\n*END STEP"))
+    subprocess.run([calculix.ccx_path(), "-i", "s"], cwd=workdir, capture_output=True, check=True,
+                   env=dict(os.environ, OMP_NUM_THREADS="1"))
+    lines = (Path(workdir) / "s.frd").read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.strip().startswith("-4") and "STRESS" in line)
+    stress = {}
+    for line in lines[start + 1:]:
+        if line.startswith(" -3"):
+            break
+        if line.startswith(" -1"):
+            stress[int(line[3:13]) - 1] = [float(line[13 + 12 * k: 25 + 12 * k]) for k in range(6)]
+    zone = hinge_zone(hinge)
+    elements = np.flatnonzero(fmesh.region == fmesh.region_names.index(f"hinge:{hinge.name}"))
+    nodes = np.unique(fmesh.cells[elements])
+    held = fmesh.nodes[fmesh.clamped]
+    ok = np.abs(local_coordinates(zone, fmesh.nodes[nodes])[:, 0]) <= zone.length / 2 * (1 + 1e-9)
+    ok &= np.min(np.linalg.norm(fmesh.nodes[nodes][:, None, :] - held[None], axis=-1), axis=1) > zone.t_min
+    sx, sy, sz, txy, tyz, tzx = np.array([stress[k] for k in nodes[ok]]).T
+    vm = np.sqrt(0.5 * ((sx - sy) ** 2 + (sy - sz) ** 2 + (sz - sx) ** 2) + 3 * (txy**2 + tyz**2 + tzx**2))
+    k = int(np.argmax(vm))
+    return float(vm[k]) / 1e6, np.round(fmesh.nodes[nodes[ok][k]] * 1e3, 2)
+
+
 def main():
     print("| notch | across | FE peak MPa | at mm | closed form MPa | FE / closed | stroke um | former peak MPa "
-          "| at mm |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| at mm | CalculiX peak MPa, same mesh |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name, (profile, half) in CASES.items():
         mech = fd.mechanism.loads(LEVER.format(profile=profile, half=half), source=f"{name}.toml")
         for n in (2, 4, 8):
@@ -90,9 +129,14 @@ def main():
             old, old_at = node_gradient_peak(model, model.expand(st.deflection), mech.hinges[0])
             at = np.round(np.array(neck["at"][:2]) * 1e3, 2)
             flag = " (singular: closed form)" if neck["singular"] else ""
+            ccx = "-"
+            if calculix.ccx_path() and n <= 4:
+                with tempfile.TemporaryDirectory() as workdir:
+                    peak, where = calculix_peak(model, mech.hinges[0], "tip", workdir)
+                ccx = f"{peak:.2f} at {where.tolist()}"
             print(f"| {name} | {n} | {neck['von_mises'] / 1e6:.2f}{flag} | {at.tolist()} | "
                   f"{neck['closed_form'] / 1e6:.2f} | {neck['von_mises'] / neck['closed_form']:.3f} | "
-                  f"{st.stroke['tip'] * 1e6:.1f} | {old:.2f} | {old_at.tolist()} |", flush=True)
+                  f"{st.stroke['tip'] * 1e6:.1f} | {old:.2f} | {old_at.tolist()} | {ccx} |", flush=True)
     print()
     print("| isolated circular hinge, 1 N m | FE peak principal / K_t 6 M / (b t^2) at 4 across |")
     print("|---|---|")
