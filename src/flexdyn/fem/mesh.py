@@ -240,12 +240,18 @@ def _gmsh_session(mech: Mechanism, zones, sizes: _Sizes, report, algorithm: int,
                                 ("Mesh.SecondOrderIncomplete", quads)):
                 gmsh.option.setNumber(name, int(value))
 
+            interrupted: list[bool] = []  # Ctrl-C inside the size callback (gmsh ignores what it raises)
+
             def set_sizes(scale: float) -> None:
                 _size_field(gmsh, zones, sizes.elements_across_neck / scale / split, sizes.body_size * scale * split,
-                            sizes.grading * split)
+                            sizes.grading * split, interrupted)
 
-            retried = generate(gmsh, mech, zones, built, 2 if quads else dim, algorithm, set_sizes, report,
-                               RETRIES_QUADS if quads else None)
+            try:
+                retried = generate(gmsh, mech, zones, built, 2 if quads else dim, algorithm, set_sizes, report,
+                                   RETRIES_QUADS if quads else None)
+            finally:
+                if interrupted:  # the mesh gmsh finished is not the one asked for: never returned
+                    raise KeyboardInterrupt
             result = _extract(gmsh, mech, zones, built, 2, "quad8") if quads else _extract(gmsh, mech, zones, built,
                                                                                               dim)
             report("mesh", 1.0)
@@ -415,17 +421,22 @@ def _check_overlaps(gmsh, mech, zones, owners, nb, areas_body, areas_zone) -> No
                 raise InputError(f"hinge '{hinge.name}' overlaps body '{body.name}' ({area * 1e6:.3g} mm^2)")
 
 
-def _size_field(gmsh, zones, n_across, body_size, grading) -> None:
+def _size_field(gmsh, zones, n_across, body_size, grading, interrupted: list[bool]) -> None:
     for name in ("Mesh.MeshSizeExtendFromBoundary", "Mesh.MeshSizeFromPoints", "Mesh.MeshSizeFromCurvature"):
         gmsh.option.setNumber(name, 0)
     gmsh.option.setNumber("Mesh.MeshSizeMax", body_size)
-    gmsh.model.mesh.setSizeCallback(_size_function(zones, n_across, body_size, grading))
+    gmsh.model.mesh.setSizeCallback(_size_function(zones, n_across, body_size, grading, interrupted))
 
 
-def _size_function(zones, n_across, body_size, grading) -> Callable[[int, int, float, float, float, float], float]:
+def _size_function(zones, n_across, body_size, grading,
+                   interrupted: list[bool]) -> Callable[[int, int, float, float, float, float], float]:
     """gmsh's size callback ``size(dim, tag, x, y, z, lc)``, m: the smallest over the hinges of the neck's
     thickness / ``n_across`` at the nearest abscissa along it, plus ``grading`` times the distance (|.|_1 in the
     hinge's frame) from its zone, and at most ``body_size``.
+
+    Ctrl-C arrives in Python while gmsh runs this callback; gmsh would print the KeyboardInterrupt and go on
+    meshing with whatever size came back. So the callback notes it in ``interrupted`` and answers ``body_size``
+    from then on (the interrupted mesh finishes coarse, at once), and the caller raises it when gmsh returns.
 
     gmsh calls it for every point it samples, some 300 000 times for the bridge amplifier (most on the notch
     curves, whose 1D mesh integrates the size to 1e-9): so plain floats and lists, comparisons in place of
@@ -447,23 +458,29 @@ def _size_function(zones, n_across, body_size, grading) -> Callable[[int, int, f
     floor, bisect_right = math.floor, bisect.bisect_right
 
     def size(dim, tag, x, y, z, lc):
-        best = body_size
-        for ax, ay, c, s, half, hh, xs, hs, last, h_min in buckets.get((floor(x / cell), floor(y / cell)), empty):
-            dx, dy = x - ax, y - ay
-            xl, yl = c * dx + s * dy, -s * dx + c * dy
-            out_x = (xl if xl >= 0 else -xl) - half
-            out_y = (yl if yl >= 0 else -yl) - hh
-            d = (out_x if out_x > 0.0 else 0.0) + (out_y if out_y > 0.0 else 0.0)
-            if h_min + grading * d >= best:
-                continue
-            xc = -half if xl < -half else (half if xl > half else xl)
-            i = bisect_right(xs, xc)
-            i = 1 if i < 1 else (last if i > last else i)
-            w = (xc - xs[i - 1]) / (xs[i] - xs[i - 1])
-            value = hs[i - 1] + w * (hs[i] - hs[i - 1]) + grading * d
-            if value < best:
-                best = value
-        return best
+        if interrupted:
+            return body_size
+        try:
+            best = body_size
+            for ax, ay, c, s, half, hh, xs, hs, last, h_min in buckets.get((floor(x / cell), floor(y / cell)), empty):
+                dx, dy = x - ax, y - ay
+                xl, yl = c * dx + s * dy, -s * dx + c * dy
+                out_x = (xl if xl >= 0 else -xl) - half
+                out_y = (yl if yl >= 0 else -yl) - hh
+                d = (out_x if out_x > 0.0 else 0.0) + (out_y if out_y > 0.0 else 0.0)
+                if h_min + grading * d >= best:
+                    continue
+                xc = -half if xl < -half else (half if xl > half else xl)
+                i = bisect_right(xs, xc)
+                i = 1 if i < 1 else (last if i > last else i)
+                w = (xc - xs[i - 1]) / (xs[i] - xs[i - 1])
+                value = hs[i - 1] + w * (hs[i] - hs[i - 1]) + grading * d
+                if value < best:
+                    best = value
+            return best
+        except KeyboardInterrupt:
+            interrupted.append(True)
+            return body_size
 
     return size
 
