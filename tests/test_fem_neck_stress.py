@@ -98,8 +98,12 @@ def test_a_body_size_far_below_the_part_is_refused_before_any_allocation():
     mech = fd.mechanism.loads(LEVER.format(profile=PROFILES["circular"][0], half=1.5), source="lever.toml")
     est = fd.fem.estimate.estimate(mech, elements_across_neck=4, body_size=1e-6)
     assert est.dofs > 1e8  # about 2 (42 mm x 16 mm / 1 um^2) / 0.94 ... : far above any limit
-    with pytest.raises(InputError, match="DOFs"):
+    with pytest.raises(InputError, match="DOFs") as refused:
         fd.fem.analysis.analyze(mech, n_modes=1, body_size=1e-6)
+    # the ways out offered: a coarser body size; not fewer elements across the neck, which the bodies' size
+    # outweighs here (it was offered with the same count)
+    ways = str(refused.value).split("Make it smaller")[1]
+    assert "body_size" in ways and "elements_across_neck" not in ways
 
 
 def test_hinge_dampers_left_out_of_the_fe_model_are_said():

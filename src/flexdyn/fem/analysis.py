@@ -272,7 +272,9 @@ def _checked_size(mech, idealization: str, elements_across_neck: float, body_siz
     if elements_across_neck >= 2:
         fewer = max(1.0, elements_across_neck / 2)
         e = estimate_size(mech, elements_across_neck=fewer, body_size=body_size, dim=dim, **shaped)
-        options.append(f"{_setting(names, 'elements_across_neck', f'{fewer:g}', f'{fewer:g}')} (about {e.dofs} DOFs)")
+        if e.dofs < 0.95 * est.dofs:  # not where the bodies' size sets the count (a body size of 1 um)
+            options.append(f"{_setting(names, 'elements_across_neck', f'{fewer:g}', f'{fewer:g}')} "
+                           f"(about {e.dofs} DOFs)")
     coarser = 2 * est.body_size
     e = estimate_size(mech, elements_across_neck=elements_across_neck, body_size=coarser, dim=dim, **shaped)
     shown = repr(f"{coarser * 1e3:.3g} mm")
