@@ -18,7 +18,9 @@ Examples
 from __future__ import annotations
 
 import bisect
+import contextlib
 import math
+import signal
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -240,24 +242,44 @@ def _gmsh_session(mech: Mechanism, zones, sizes: _Sizes, report, algorithm: int,
                                 ("Mesh.SecondOrderIncomplete", quads)):
                 gmsh.option.setNumber(name, int(value))
 
-            interrupted: list[bool] = []  # Ctrl-C inside the size callback (gmsh ignores what it raises)
+            interrupted: list[bool] = []  # Ctrl-C while gmsh meshes (see _interrupt_noted)
 
             def set_sizes(scale: float) -> None:
                 _size_field(gmsh, zones, sizes.elements_across_neck / scale / split, sizes.body_size * scale * split,
                             sizes.grading * split, interrupted)
 
-            try:
+            with _interrupt_noted(interrupted):
                 retried = generate(gmsh, mech, zones, built, 2 if quads else dim, algorithm, set_sizes, report,
                                    RETRIES_QUADS if quads else None)
-            finally:
-                if interrupted:  # the mesh gmsh finished is not the one asked for: never returned
-                    raise KeyboardInterrupt
             result = _extract(gmsh, mech, zones, built, 2, "quad8") if quads else _extract(gmsh, mech, zones, built,
                                                                                               dim)
             report("mesh", 1.0)
         finally:
             gmsh.finalize()
     return result, retried
+
+
+@contextlib.contextmanager
+def _interrupt_noted(interrupted: list[bool]):
+    """Ctrl-C while gmsh meshes is noted in ``interrupted`` and raised as KeyboardInterrupt when the block ends.
+
+    Python runs its SIGINT handler in whatever Python frame is current, which during meshing is gmsh's size
+    callback (or gmsh's own wrapper of it): gmsh prints what is raised there and goes on, and the mesh it then
+    returns had one point sized wrong. So Python's default handler is replaced for the block by one that only
+    notes the interrupt (the callback then answers the body size, and the mesh finishes coarse, at once); a
+    handler of the caller's own, or an ignored SIGINT, is left as it is.
+    """
+    replace = (threading.current_thread() is threading.main_thread()
+               and signal.getsignal(signal.SIGINT) is signal.default_int_handler)
+    if replace:
+        signal.signal(signal.SIGINT, lambda signum, frame: interrupted.append(True))
+    try:
+        yield
+    finally:
+        if replace:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        if interrupted:  # the mesh gmsh finished is not the one asked for: it is never returned
+            raise KeyboardInterrupt
 
 
 def _mesh_assumptions(mech: Mechanism, n_cells: int, sizes: _Sizes, dim: int, retried,
