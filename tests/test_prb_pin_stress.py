@@ -73,18 +73,24 @@ def test_serial_chain_compliance_model_agrees(elbow):
 
 def test_serial_chain_against_the_fe(elbow):
     # Plane-stress FE of the whole part, 1 N at the tip. Its section forces through the same beam formula
-    # ("closed_form") measured within 0.6 % of the pin model (root 171.16 vs 170.10 MPa, elbow 55.11 vs 55.27):
+    # ("closed_form") measured within 0.3 % of the pin model (root 170.11 vs 170.10 MPa, elbow 55.11 vs 55.27):
     # 2 % as for the section forces of tests/test_hinge_stress_along.py (2D mesh, slice average). The FE's own peak
-    # (177.4, 58.3 MPa) is above by 4-6 %, the fillets' concentration beyond Roark's K_t: 10 % for that.
+    # (169.4, 58.3 MPa at 4 across; 171.1, 58.8 at 8) is -0.4 / +5.6 % from the pin model: 10 % for the fillets'
+    # concentration beyond Roark's K_t. It is not below the beam value by more than its mesh error (the root's
+    # peak moves +1.0 % from 4 to 8 across): 2 %. (The former 177.4 MPa at the root was a nodal artefact at the
+    # fillet's end, where the notch meets its zone's cut tangentially; fem.static now extrapolates from the
+    # quadrature points.)
     model = fd.fem.build(elbow, fd.fem.mesh(elbow))
     fe = fd.fem.static(model, force=1.0)
     pin = fd.prb.static(fd.prb.build(elbow), force=1.0)
     for name in CENTRES:
         assert pin.hinge_stresses[name] == pytest.approx(fe.details["neck"][name]["closed_form"], rel=0.02)
         assert pin.hinge_stresses[name] == pytest.approx(fe.hinge_stresses[name], rel=0.10)
-        assert pin.hinge_stresses[name] < fe.hinge_stresses[name]
-    # the stroke takes the same stress: measured +1.0 % on the FE's (2506.9 vs 2482.9 um), 2 %
-    assert pin.stroke["tip"] == pytest.approx(fe.stroke["tip"], rel=0.02)
+        assert fe.hinge_stresses[name] > 0.98 * pin.hinge_stresses[name]
+    # the stroke takes the same stress over a stiffness the pin model overestimates by 3.3 % (tip 589.8 vs 570.9
+    # N/m: the notches' roots turn in the bodies): measured -3.6 % on the FE's (2506.9 vs 2600.6 um; -2.7 % at 8
+    # across), 5 %
+    assert pin.stroke["tip"] == pytest.approx(fe.stroke["tip"], rel=0.05)
 
 
 def test_circular_notch_lever_is_unchanged():

@@ -462,9 +462,7 @@ def _prb_models(mechanism, hinge_model: str | None, say) -> tuple[dict, dict, di
     models, modal, skipped = {}, {}, {}
     try:
         models["prb"] = prb.build(mechanism, hinge_model="prb")
-    except InputError as error:
-        if "lock" not in str(error):  # prb.build: "the joints lock every body (0 degrees of freedom)"
-            raise
+    except prb.LockedJoints as error:
         pin_error = error
     else:
         modal["prb"], pin_error = prb.modal(models["prb"]), None

@@ -18,7 +18,7 @@ Examples
 """
 
 from .analysis import PRBAnalysis, analyze
-from .assembly import HINGE_MODELS, LinearModel, build
+from .assembly import HINGE_MODELS, LinearModel, LockedJoints, build
 from .equivalent import Equivalent, equivalent
 from .frf import frf
 from .modal import modal
@@ -32,6 +32,7 @@ __all__ = [
     "Equivalent",
     "Excitation",
     "LinearModel",
+    "LockedJoints",
     "PRBAnalysis",
     "PortSimulation",
     "analyze",

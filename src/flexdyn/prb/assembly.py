@@ -48,9 +48,23 @@ from .elements import (
 )
 from .kinematics import independent_coordinates, null_space
 
-__all__ = ["HINGE_MODELS", "LinearModel", "MassPart", "SpringPart", "build"]
+__all__ = ["HINGE_MODELS", "LinearModel", "LockedJoints", "MassPart", "SpringPart", "build"]
 
 HINGE_MODELS = ("prb", "compliance")
+
+
+class LockedJoints(InputError):
+    """The joints leave no motion (0 degrees of freedom): a rotor on three radial pins, a leaf XY stage as pins.
+
+    Raised by :func:`build`; a model of the hinges' compliance (hinge model "compliance") has the motion.
+
+    Parameters
+    ----------
+    message : str
+        What locks, and what to do.
+    parameter : str, optional
+        The Python parameter the value came in by (see :class:`~flexdyn.errors.InputError`).
+    """
 
 
 @dataclass(frozen=True, eq=False)
@@ -430,7 +444,9 @@ def _prb_coordinates(mechanism, layout: _Layout, hinges: _HingeParts, port_rows:
     jacobian = np.vstack(list(hinges.constraints.values())) if hinges.constraints else np.zeros((0, layout.size))
     N = null_space(jacobian)
     if N.shape[1] == 0:
-        raise InputError(f"mechanism '{mechanism.name}': the joints lock every body (0 degrees of freedom)")
+        raise LockedJoints(f"mechanism '{mechanism.name}': the joints lock every body as pins (0 degrees of "
+                         "freedom): a pin model has no motion; model the hinges' compliance instead "
+                         "(--hinge-model compliance, or hinge_model = \"compliance\" in the file)")
     names = [h.name for h in mechanism.hinges if h.name in hinges.rotation_rows]
     candidates = [(f"theta[{n}]", "rad", hinges.rotation_rows[n]) for n in names]
     candidates += [(f"u[{p}]", "m", r) for p, r in port_rows.items()]
