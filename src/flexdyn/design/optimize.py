@@ -42,6 +42,7 @@ from scipy.optimize import minimize
 from ..errors import InputError, lookup
 from ._spec import Variable, invalid_design, quantity, template_of, variables
 from .outputs import OUTPUTS, evaluate
+from .space import check_units_written
 
 __all__ = ["STEP", "TOLERANCE", "Constraint", "Objective", "OptimizeResult", "constraint", "objective", "optimize"]
 
@@ -148,7 +149,10 @@ def constraint(text: str | Constraint, yield_strength: float | None = None, para
     Parameters
     ----------
     text : str or Constraint
-        ``"stroke_angle >= 1 deg"``, ``"f1 >= 60 Hz"``, ``"max_stress <= 0.5 yield"`` (a bare number is SI).
+        ``"stroke_angle >= 1 deg"``, ``"f1 >= 60 Hz"``, ``"max_stress <= 0.5 yield"``. The limit carries its
+        unit (:func:`~flexdyn.design.space.check_units_written`: ``max_stress <= 300`` would be 300 Pa and is
+        refused); a bare number only for a frequency (Hz, its one SI unit, as ``--measured`` takes it) or a
+        dimensionless output.
     yield_strength : float, optional
         The material's yield strength, Pa, for ``yield`` in the limit.
     parameter : str
@@ -188,6 +192,7 @@ def constraint(text: str | Constraint, yield_strength: float | None = None, para
                              parameter=parameter)
         factor = quantity(by_yield.group(1) or "1", "", f"{name} limit", parameter)
         return Constraint(name, op, factor * yield_strength, str(text))
+    check_units_written(str(text), [limit], "" if unit == "Hz" else unit, name, parameter)
     try:
         value = quantity(limit, unit, f"{name} limit", parameter)
     except InputError as error:

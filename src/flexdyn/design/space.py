@@ -73,6 +73,8 @@ def _dimension(unit: str | None) -> str | None:
     """What a dimensional SI ``unit`` measures ("a length"), None for a dimensionless one (or no unit known)."""
     if unit in (None, "", "1"):
         return None
+    if unit == "rad":                                  # dimensionless to pint, but 1 is 57 deg to a reader
+        return "an angle"
     from ..units import registry
 
     try:
@@ -96,16 +98,28 @@ def _bare(piece: str) -> bool:
     return True
 
 
+def _written(piece: str, unit: str) -> str:
+    """A bare number with the unit people write it in: mm for a length, MPa for a stress, deg for an angle, else
+    the SI unit; a value far below that unit's range was meant in SI, so it is shown converted (0.0004 -> 0.4 mm,
+    2e8 -> 200 MPa, 0.0175 -> 1.003 deg)."""
+    value = float(piece)
+    if unit == "m":
+        return f"{value * 1e3:.6g} mm" if abs(value) < 1e-2 else f"{piece} mm"
+    if unit == "Pa":
+        return f"{value / 1e6:.6g} MPa" if abs(value) >= 1e5 else f"{piece} MPa"
+    if unit == "rad":
+        return f"{math.degrees(value):.4g} deg" if abs(value) < 0.2 else f"{piece} deg"
+    return f"{piece} {unit}"
+
+
 def _example(whole: str, pieces: Sequence[str], unit: str) -> str:
-    """``whole`` with each bare number given the unit people write it in (mm for a length, else the SI unit); a
-    length below 10 mm written bare was meant in metres, so it is shown converted (0.0004 -> 0.4 mm)."""
+    """``whole`` with each bare number given its unit (:func:`_written`); ``NAME=...`` or ``OUTPUT <= ...``."""
     name, _, rest = whole.partition("=")
     out = rest
     for piece in sorted(set(pieces), key=len, reverse=True):
-        value = float(piece)
-        written = (f"{value * 1e3:.6g} mm" if abs(value) < 1e-2 else f"{piece} mm") if unit == "m" else \
-            f"{piece} {unit}"
-        out = re.sub(rf"(?<![\w.]){re.escape(piece)}(?![\w.]|\s*[A-Za-zµ])", written, out)
+        out = re.sub(rf"(?<![\w.]){re.escape(piece)}(?![\w.]|\s*[A-Za-zµ])", _written(piece, unit), out)
+    if name.rstrip().endswith(("<", ">")):             # a constraint: 'max_stress <= 300 MPa'
+        return f"{name.rstrip()}= {out.strip()}"
     return f"{name.strip()}={out.strip()}"
 
 
@@ -129,7 +143,7 @@ def check_units_written(whole: str, pieces: Sequence[str], unit: str | None, nam
     name : str
         The parameter.
     option : str
-        The option, ``"vary"`` or ``"tol"`` (shown as ``--vary``).
+        The option, ``"vary"``, ``"tol"`` or ``"constraint"`` (shown as ``--vary``).
     described : float, optional
         The description's value of the parameter, SI, quoted in the message.
 
