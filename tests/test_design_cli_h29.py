@@ -37,3 +37,67 @@ def test_the_cli_refuses_a_bare_stress_limit_with_exit_2(capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.replace("\n", " ")
     assert "--constraint 'max_stress <= 300'" in err and "Traceback" not in err
+
+
+LEVER = """
+name = "leaf lever"
+length_unit = "mm"
+[material]
+name = "7075"
+E = "71.7 GPa"
+nu = 0.33
+rho = "2810 kg/m^3"
+yield_strength = "503 MPa"
+[parameters]
+l = "10 mm"
+t = "{t}"
+L = "50 mm"
+H = "10 mm"
+[plate]
+thickness = "8 mm"
+[[body]]
+name = "base"
+fixed = true
+outline = [["-l/2 - 20 mm", "-15 mm"], ["-l/2", "-15 mm"], ["-l/2", "15 mm"], ["-l/2 - 20 mm", "15 mm"]]
+[[body]]
+name = "arm"
+outline = [["l/2", "-H/2"], ["l/2 + L", "-H/2"], ["l/2 + L", "H/2"], ["l/2", "H/2"]]
+[[hinge]]
+name = "leaf"
+between = ["base", "arm"]
+at = [0, 0]
+axis = "0 deg"
+profile = {{ type = "leaf", l = "l", t = "t" }}
+[[port]]
+name = "tip"
+body = "arm"
+at = ["l/2 + L", 0]
+direction = [0, 1]
+"""
+
+
+@pytest.fixture()
+def lever_file(tmp_path):
+    path = tmp_path / "lever.toml"
+    path.write_text(LEVER.format(t="0.5 mm"))
+    return path
+
+
+@pytest.mark.parametrize("value, words", [
+    ("abc", ["--set t=abc: 'abc' is not a number, a quantity or a parameter of the file (H, L, l, t)"]),
+    ("tt", ["'tt' is not a number", "(did you mean 't'?)"]),
+])
+def test_set_to_an_unknown_name_lists_the_files_parameters(lever_file, value, words, capsys):
+    assert main(["analyze", str(lever_file), "--set", f"t={value}"]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    for word in words:
+        assert word in err, (word, err)
+    assert "the parameters are: none" not in err
+
+
+def test_a_bare_parameter_value_is_shown_as_a_number_with_no_unit(tmp_path, capsys):
+    path = tmp_path / "t5.toml"
+    path.write_text(LEVER.format(t="5").replace('t = "5"', "t = 5"))
+    assert main(["analyze", str(path)]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    assert "is 5 (no unit), expected a length" in err and "(5 1)" not in err

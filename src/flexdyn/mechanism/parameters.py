@@ -35,7 +35,7 @@ import math
 import re
 import tokenize
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from ..errors import InputError, lookup
@@ -144,8 +144,11 @@ class Evaluated(str):
         """Its value in the SI unit ``unit`` (whose dimension it must have), for the entry ``field``."""
         expected = _unit(unit).dims
         if self.dims != expected:
-            value = "" if self.plain else f" ({self.si:.6g} {si_unit(self.dims)})"
-            raise InputError(f"{field} = {str(self)!r} is {describe(self.dims)}{value}, expected {describe(expected)}"
+            if self.dims == NONE and not self.plain:  # 't' is 5 (no unit), not "a dimensionless number (5 1)"
+                found = f"{self.si:.6g} (no unit)"
+            else:
+                found = describe(self.dims) + ("" if self.plain else f" ({self.si:.6g} {si_unit(self.dims)})")
+            raise InputError(f"{field} = {str(self)!r} is {found}, expected {describe(expected)}"
                              + (f" (unit like {unit})" if unit else " (no unit)"))
         return self.si
 
@@ -268,11 +271,15 @@ class Expression:
     names : frozenset of str
         The names it uses that are not units pint knows, or that ``parameters`` named at compilation (those are
         parameters, or unknown).
+    known : frozenset of str
+        The ``parameters`` named at compilation: an unknown name evaluated without their values (an override
+        ``--set t=abc``) is reported against them, not against an empty list.
     """
 
     text: str
     tree: tuple
     names: frozenset[str]
+    known: frozenset[str] = field(default=frozenset(), compare=False)
 
     def evaluate(self, values: Mapping[str, Quantity]) -> Quantity:
         """The expression's value, given the parameters' ``values``.
@@ -295,6 +302,8 @@ class Expression:
         """
         try:
             result = _evaluate(self.tree, values)
+        except _Unknown as unknown:
+            raise _unknown_error(unknown.args[0], values, self.known) from None
         except ZeroDivisionError:
             raise ExpressionError("divides by zero") from None
         except OverflowError:
@@ -311,7 +320,7 @@ def _evaluate(node: tuple, values: Mapping[str, Quantity]) -> Quantity:
     if kind == "par":
         found = values.get(node[1])
         if found is None:
-            _unknown(node[1], values)
+            raise _Unknown(node[1])
         return found
     if kind == "neg":
         value = _evaluate(node[1], values)
@@ -341,11 +350,22 @@ def _power(base: Quantity, exponent: Quantity, base_node: tuple, exponent_node: 
     return Quantity(value, tuple(d * exponent.value for d in base.dims))
 
 
-def _unknown(name: str, values: Mapping[str, Quantity]):
+class _Unknown(Exception):
+    """A name of an expression with no value (raised inside :func:`_evaluate`, reported by ``evaluate``)."""
+
+
+def _unknown_error(name: str, values: Mapping[str, Quantity], known: frozenset[str]) -> ExpressionError:
+    if not values and known - {name}:  # an override evaluated alone: name the file's parameters
+        listed = sorted(known)
+        close = difflib.get_close_matches(name, listed, n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        return ExpressionError(f"{name!r} is not a number, a quantity or a parameter of the file ({', '.join(listed)})"
+                               f"{hint}")
     try:
         lookup(dict.fromkeys(sorted(values)), name, "parameter")
     except InputError as error:
-        raise ExpressionError(f"{name!r} is neither a parameter nor a unit: {error}") from None
+        return ExpressionError(f"{name!r} is neither a parameter nor a unit: {error}")
+    return ExpressionError(f"{name!r} has no value")  # not reached: a name with a value is not unknown
 
 
 def compile_expression(text: str, parameters: frozenset[str] | set[str] = frozenset(),
@@ -401,7 +421,8 @@ parameters, units, + - * / ** and parentheses)
     except (Exception, RecursionError):  # pint's builder raises DefinitionSyntaxError, AssertionError, IndexError
         raise ExpressionError("is not a complete expression (check the operators and parentheses)") from None
     names: set[str] = set()
-    return Expression(text, _compile(tree, source, set(parameters), names, scale), frozenset(names))
+    return Expression(text, _compile(tree, source, set(parameters), names, scale), frozenset(names),
+                      frozenset(parameters))
 
 
 def _check_token(token) -> None:
