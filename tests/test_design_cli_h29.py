@@ -5,6 +5,8 @@ large to hold, and the wording of invalid designs, units and notes.
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from flexdyn.cli import main
@@ -101,3 +103,22 @@ def test_a_bare_parameter_value_is_shown_as_a_number_with_no_unit(tmp_path, caps
     assert main(["analyze", str(path)]) == 2
     err = capsys.readouterr().err.replace("\n", " ")
     assert "is 5 (no unit), expected a length" in err and "(5 1)" not in err
+
+
+def test_force_is_a_quantity_and_must_load_the_port(capsys):
+    from flexdyn.cli._design import force_value
+
+    assert force_value("2 N") == 2.0 and force_value("0.5 kN") == 500.0 and force_value("3") == 3.0
+    for text, word in [("0", "must be a force > 0"), ("-1 N", "not negative"), ("nan", "not finite"),
+                       ("2 m", "is a length, expected a force")]:
+        with pytest.raises(InputError, match=word):
+            force_value(text)
+    argv = ["sweep", "single-hinge-lever", "--vary", "t=0.5 mm:0.6 mm:2", "--outputs", "max_stress", "--json"]
+    assert main([*argv, "--force", "0"]) == 2
+    assert "--force '0'" in capsys.readouterr().err
+    # max_stress is linear in the force (PRB, small deflection): 2 N gives twice the stress of 1 N
+    assert main([*argv, "--force", "2 N"]) == 0
+    two = [r["outputs"]["max_stress"] for r in json.loads(capsys.readouterr().out)["rows"]]
+    assert main(argv) == 0
+    one = [r["outputs"]["max_stress"] for r in json.loads(capsys.readouterr().out)["rows"]]
+    assert two == pytest.approx([2 * s for s in one], rel=1e-9)

@@ -13,8 +13,8 @@ import typer
 
 from ..errors import InputError
 
-__all__ = ["check_chunk", "chunk_option", "force_option", "hinge_model_option", "outputs_option", "progress_bar",
-           "quiet_interrupt", "safety_factor_option", "scheduler_option", "workers_option"]
+__all__ = ["check_chunk", "chunk_option", "force_option", "force_value", "hinge_model_option", "outputs_option",
+           "progress_bar", "quiet_interrupt", "safety_factor_option", "scheduler_option", "workers_option"]
 
 OUTPUTS = "f1..f6, amplification, stroke, stroke_angle, max_stress, K_eq, J_eq"
 
@@ -39,8 +39,33 @@ def safety_factor_option():
 
 
 def force_option():
-    """``--force`` (default 1 N): the force at the input port for max_stress."""
-    return typer.Option(1.0, "--force", help="Force at the input port for max_stress, N.")
+    """``--force`` (default 1 N): the force at the input port for max_stress, a quantity (:func:`force_value`)."""
+    return typer.Option("1 N", "--force", help="Force at the input port for max_stress: a quantity, "
+                        "'2 N', '0.5 kN' (a bare number is N), > 0.")
+
+
+def force_value(text: str) -> float:
+    """``--force`` in N: a quantity (a bare number is N, the SI unit), finite and > 0 (0 N gives no stress).
+
+    >>> force_value("0.5 kN")
+    500.0
+    >>> force_value("0")
+    Traceback (most recent call last):
+    ...
+    flexdyn.errors.InputError: --force '0': must be a force > 0 (e.g. '1 N'); 0 N loads nothing, so max_stress \
+would be 0
+    """
+    from ..units import to_si
+
+    try:
+        value = float(to_si(text, "N", name="--force"))
+    except InputError as error:
+        raise InputError(str(error), parameter="force") from None  # "--force = '2 m' is a length, expected..."
+    if not value > 0:
+        raise InputError(f"--force {text!r}: must be a force > 0 (e.g. '1 N'); {value:g} N loads nothing, so "
+                         "max_stress would be 0" if value == 0 else f"--force {text!r}: must be a force > 0 "
+                         "(e.g. '1 N'), not negative", parameter="force")
+    return value
 
 
 def scheduler_option():

@@ -12,7 +12,7 @@ import typer
 
 from ..outputs import check_target
 from ._common import console, loaded, parse_set, print_json, set_option
-from ._design import force_option, hinge_model_option, safety_factor_option
+from ._design import force_option, force_value, hinge_model_option, safety_factor_option
 from ._stages import stage_clock
 
 __all__ = ["optimize", "register"]
@@ -45,7 +45,7 @@ def optimize(
                                          "units ('stroke_angle >= 1 deg', 'max_stress <= 0.5 yield'); repeat."),
     hinge_model: str = hinge_model_option(),
     safety_factor: float = safety_factor_option(),
-    force: float = force_option(),
+    force: str = force_option(),
     no_fem: bool = typer.Option(False, "--no-fem", help="Skip the FE verification of the optimum."),
     elements_across_neck: float = typer.Option(4.0, "--elements-across-neck", help="FE verification: elements "
                                                "across each neck."),
@@ -57,6 +57,7 @@ def optimize(
     from ..mechanism import resolve
 
     check_target(out, "--out")
+    force_value(force)                                  # a bad --force is refused before the file is loaded
     loaded.append(str(resolve(file)))
     fem = False if no_fem else {"elements_across_neck": elements_across_neck}
     with stage_clock(json_output) as clock:
@@ -66,7 +67,7 @@ def optimize(
 
         tpl = template_of(file, hinge_model)
         result = run(tpl, vary, objective, constraint or [], hinge_model=hinge_model, fixed=parse_set(sets),
-                     fem=fem, safety_factor=safety_factor, force=force, progress=clock)
+                     fem=fem, safety_factor=safety_factor, force=force_value(force), progress=clock)
         data = result.to_dict()
         if out is not None:
             clock("report, figure and files")

@@ -17,6 +17,7 @@ from ._design import (
     check_chunk,
     chunk_option,
     force_option,
+    force_value,
     hinge_model_option,
     outputs_option,
     progress_bar,
@@ -29,8 +30,8 @@ from ._design import (
 __all__ = ["register", "sweep"]
 
 
-def _options(safety_factor: float, force: float, elements_across_neck: float | None, analysis: str) -> dict:
-    options = {"safety_factor": safety_factor, "force": force}
+def _options(safety_factor: float, force: str, elements_across_neck: float | None, analysis: str) -> dict:
+    options = {"safety_factor": safety_factor, "force": force_value(force)}
     if elements_across_neck is not None:
         if analysis != "fem":
             raise InputError("--elements-across-neck: only with --analysis fem")
@@ -77,7 +78,7 @@ def sweep(
     set_: list[str] = set_option(),
     hinge_model: str = hinge_model_option(),
     safety_factor: float = safety_factor_option(),
-    force: float = force_option(),
+    force: str = force_option(),
     elements_across_neck: float = typer.Option(None, "--elements-across-neck", help="FE mesh (default 4)."),
     scheduler: str = scheduler_option(),
     workers: int = workers_option(),

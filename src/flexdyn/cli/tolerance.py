@@ -17,6 +17,7 @@ from ._design import (
     check_chunk,
     chunk_option,
     force_option,
+    force_value,
     hinge_model_option,
     outputs_option,
     progress_bar,
@@ -98,7 +99,7 @@ def tolerance(
     set_: list[str] = set_option(),
     hinge_model: str = hinge_model_option(),
     safety_factor: float = safety_factor_option(),
-    force: float = force_option(),
+    force: str = force_option(),
     scheduler: str = scheduler_option(),
     workers: int = workers_option(),
     chunk: int = chunk_option(),
@@ -115,8 +116,8 @@ def tolerance(
     with quiet_interrupt(), progress_bar(not json_output and sys.stderr.isatty()) as update:
         result = run(file, tol, samples=samples, outputs=outputs, analysis=analysis, sobol_samples=sobol_samples,
                      step=step, seed=seed, fixed=parse_set(set_),
-                     options={"safety_factor": safety_factor, "force": force}, hinge_model=hinge_model, out=out,
-                     scheduler=scheduler, workers=workers, chunk=chunk, progress=update)
+                     options={"safety_factor": safety_factor, "force": force_value(force)}, hinge_model=hinge_model,
+                     out=out, scheduler=scheduler, workers=workers, chunk=chunk, progress=update)
     if json_output:
         print_json(result.to_dict())
         return
