@@ -208,9 +208,9 @@ def _modes_warning(pins: _Side, full: _Side) -> str | None:
             moved.append(f"{name} {f[i]:.4g} -> {g[j]:.4g} Hz ({_off(f[i], g[j]):+.0%})")
     if not moved:
         return None
-    return (f"with each hinge's full compliance (axial and shear as well as bending) the modes move: "
-            f"{', '.join(moved)}: the revolute PRB is rigid along its hinges, and their translational compliance "
-            "matters here (a stiff actuator in series, a leaf loaded along its length)")
+    return (f"with each hinge's full compliance (axial and shear as well as bending) the modes move "
+            f"(pins -> compliance): {', '.join(moved)}: the revolute PRB is rigid along its hinges, and their "
+            "translational compliance matters here (a stiff actuator in series, a leaf loaded along its length)")
 
 
 def _scaled(value: float, unit: str) -> str:
@@ -242,8 +242,8 @@ def _ports_warning(pins: _Side, full: _Side) -> str | None:
             moved.append(f"port {port} {' and '.join(parts)}")
     if not moved:
         return None
-    return (f"the compliance hinge model (axial and shear as well as bending) moves the port statics: "
-            f"{', '.join(moved)} (every other port free, as printed)")
+    return (f"the compliance hinge model (axial and shear as well as bending) moves the port statics "
+            f"(pins -> compliance): {', '.join(moved)} (every other port free, as printed)")
 
 
 def _amplification_warning(pins: _Side, full: _Side) -> str | None:
@@ -259,7 +259,7 @@ def _amplification_warning(pins: _Side, full: _Side) -> str | None:
         moved.append(f"{source}->{port} {a:.4g} -> {b:.4g}" + (f" ({_off(a, b):+.0%})" if a else ""))
     if not moved:
         return None
-    return f"the compliance hinge model moves the amplification: {', '.join(moved)}"
+    return f"the compliance hinge model moves the amplification (pins -> compliance): {', '.join(moved)}"
 
 
 def neck_warning(hinge, used: float, mech, flag: str = "hinge_model") -> str | None:
