@@ -122,3 +122,15 @@ def test_force_is_a_quantity_and_must_load_the_port(capsys):
     assert main(argv) == 0
     one = [r["outputs"]["max_stress"] for r in json.loads(capsys.readouterr().out)["rows"]]
     assert two == pytest.approx([2 * s for s in one], rel=1e-9)
+
+
+def test_varying_a_list_entry_is_refused_up_front(lever_file, capsys):
+    # every design was invalid with "overrides['damping.modal'] = 0.01: ..." and exit 0; --set refuses it
+    with_damping = lever_file.read_text() + "\n[damping]\nmodal = [0.01]\n"
+    lever_file.write_text(with_damping)
+    assert main(["sweep", str(lever_file), "--vary", "damping.modal=0.01:0.02:2"]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    assert "--vary damping.modal=0.01: damping.modal is a list, not a single value" in err
+    assert "overrides[" not in err
+    assert main(["sweep", str(lever_file), "--vary", "damping.modal.0=0.01:0.02:2", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["failed"] == 0

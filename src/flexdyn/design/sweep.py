@@ -179,8 +179,18 @@ def parse_varies(template, varies: Sequence[str | Vary], parameter: str = "vary"
         name = str(item).partition("=")[0].strip()
         _check_name(template, name, parameter)
         value, unit = described(template, name)
-        found.append(parse_vary(item, units.get(name), parameter=parameter, described=value, check_unit=unit))
+        vary = parse_vary(item, units.get(name), parameter=parameter, described=value, check_unit=unit)
+        _check_entry(template, vary, parameter)
+        found.append(vary)
     return found
+
+
+def _check_entry(template, vary: Vary, parameter: str) -> None:
+    """A dotted entry must take one value: the description's own override check, up front, in the option's
+    words (``damping.modal`` is a list: every design would be invalid with the same reason)."""
+    description = getattr(template, "description", None)
+    if "." in vary.name and description is not None:
+        description.parse_overrides({vary.name: vary.low}, f"--{parameter}")
 
 
 def _check_name(template, name: str, parameter: str) -> None:
