@@ -134,3 +134,17 @@ def test_varying_a_list_entry_is_refused_up_front(lever_file, capsys):
     assert "overrides[" not in err
     assert main(["sweep", str(lever_file), "--vary", "damping.modal.0=0.01:0.02:2", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["failed"] == 0
+
+
+def test_an_entrys_unit_is_the_si_name_of_its_dimension(lever_file):
+    from flexdyn.design._spec import described
+    from flexdyn.mechanism import template
+
+    tpl = template(str(lever_file))
+    assert described(tpl, "material.E") == (71.7e9, "Pa")              # not "kg / m / s ** 2"
+    assert described(tpl, "material.rho") == (2810.0, "kg/m^3")
+    assert described(tpl, "hinge.leaf.axis")[1] == "rad"               # an angle: a bare bound is refused
+    from flexdyn.design.sweep import parse_varies
+
+    with pytest.raises(InputError, match=r"hinge\.leaf\.axis is an angle"):
+        parse_varies(tpl, ["hinge.leaf.axis=0:10:2"])

@@ -101,7 +101,12 @@ def _entry(tpl, path: str, parameter: str, text: str) -> tuple[float, str]:
     if not isinstance(node, str):
         return float(node), ""
     q = registry().Quantity(node.replace("^", "**")).to_base_units()
-    return float(q.magnitude), ("" if q.dimensionless else f"{q.units:~}")
+    if q.dimensionless:  # an angle is dimensionless to pint, but a bare 1 is not 1 rad to a reader
+        return float(q.magnitude), ("rad" if f"{q.units:~}" == "rad" else "")
+    from ..mechanism.parameters import compile_expression, si_unit
+
+    # the SI name of the dimension ("Pa", "kg/m^3"), not pint's base units ("kg / m / s ** 2")
+    return float(q.magnitude), si_unit(compile_expression(node).evaluate({}).dims)
 
 
 def _described(tpl, name: str, parameter: str, text: str) -> tuple[float, str]:
