@@ -15,8 +15,8 @@ from ..errors import InputError
 from ._common import console, load_mechanism, print_json, set_option
 from .fem import check_elements_across_neck, check_out_folder, progress_console
 
-__all__ = ["compare", "integrators_from_options", "print_energy", "print_statics", "register", "run_comparison",
-           "stage_printer"]
+__all__ = ["compare", "integrators_from_options", "print_energy", "print_static_energy", "print_statics", "register",
+           "run_comparison", "stage_printer"]
 
 _NAMES = {"prb": "PRB", "prb_compliance": "PRB compliance", "prb_fe_plane_stress": "PRB fe-plane-stress",
           "prb_fe_plane_strain": "PRB fe-plane-strain", "prb_fe_3d": "PRB fe-3d", "fem": "FE plane stress",
@@ -186,6 +186,24 @@ def _stress_unit(largest: float) -> tuple[str, float, int]:
     return unit, per, max(0, 3 - math.floor(math.log10(scaled))) if scaled > 0 and math.isfinite(scaled) else 3
 
 
+def print_static_energy(energy: dict) -> None:
+    """Where the FE strain energy of each port's load case is, and the warnings (``statics_study``'s
+    ``energy``)."""
+    if not energy:
+        return
+    table = Table(title="FE strain energy per load case (force at one port, every other port free)", show_edge=False)
+    for column in ("force at", "hinges", "hinge: bending / axial / shear", "bodies", "springs"):
+        table.add_column(column)
+    for port, e in energy.items():
+        kinds = "; ".join(f"{h} {100 * k['bending']:.1f} / {100 * k['axial']:.1f} / {100 * k['shear']:.1f} %"
+                          for h, k in e["hinge_kinds"].items() if e["hinges"].get(h, 0) >= 0.01)
+        table.add_row(port, _shares(e["hinges"]), kinds or "-", _shares(e["bodies"]), _shares(e["springs"]))
+    console.print(table)
+    for e in energy.values():
+        for line in e["warnings"]:
+            console.print(Text(f"  {line}", style="yellow"))
+
+
 def print_statics(result) -> None:
     """Amplification, port stiffness and stroke of every model, and the FE neck stresses beside the closed form."""
     study = result.details.get("statics") or {}
@@ -210,6 +228,7 @@ def print_statics(result) -> None:
         table.add_row(f"stroke at {p} (um)", *[f"{study['sources'][n]['stroke'].get(p, math.nan) * 1e6:.5g}"
                                                for n in names])
     console.print(table)
+    print_static_energy(study.get("energy") or {})
     neck = study.get("neck") or {}
     if neck:
         largest = max([v for src in study["sources"].values() for v in src["hinge_stresses"].values()] or [0.0])

@@ -30,10 +30,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fem.energy import BENDING_SHARE, ModeEnergy, modal_energies
+from ..fem.energy import BENDING_SHARE, ModeEnergy, modal_energies, port_energies
 
 __all__ = ["BODY_SHARE", "ENERGY_THRESHOLDS", "HINGE_SHARE", "energy_study", "energy_warnings", "pair_warnings",
-           "prb_mode_energy", "row_energy", "with_energy"]
+           "prb_mode_energy", "row_energy", "static_energy_study", "static_energy_warnings", "with_energy"]
 
 #: Bodies holding more than this share of a mode's FE strain energy are not rigid: the PRB premise fails.
 BODY_SHARE = 0.05
@@ -72,13 +72,23 @@ def energy_warnings(energy: ModeEnergy, label: str, pin: bool = True) -> list[st
         One sentence per rule broken; empty when the PRB premises hold for this mode.
     """
     lines = []
-    bodies = sum(energy.bodies.values())
-    if bodies > BODY_SHARE:
-        named = sorted(((b, v) for b, v in energy.bodies.items() if v >= 0.01 or v == max(energy.bodies.values())),
-                       key=lambda item: -item[1])
-        lines.append(f"{label}: the bodies hold {_percent(bodies)} of the strain energy ("
-                     + ", ".join(f"{b} {_percent(v)}" for b, v in named)
-                     + "): the links are not rigid, the PRB premise fails there")
+    if sum(energy.bodies.values()) > BODY_SHARE:
+        lines.append(f"{_bodies_hold(energy, label)}: the links are not rigid, the PRB premise fails there")
+    return lines + _hinge_warnings(energy, label, pin)
+
+
+def _bodies_hold(energy: ModeEnergy, label: str) -> str:
+    """``label: the bodies hold 13 % of the strain energy (lever 10 %, block 3 %)``: the bodies above 1 %, and
+    the largest."""
+    largest = max(energy.bodies.values(), default=0.0)
+    named = sorted(((b, v) for b, v in energy.bodies.items() if v >= 0.01 or v == largest), key=lambda item: -item[1])
+    return (f"{label}: the bodies hold {_percent(sum(energy.bodies.values()))} of the strain energy ("
+            + ", ".join(f"{b} {_percent(v)}" for b, v in named) + ")")
+
+
+def _hinge_warnings(energy: ModeEnergy, label: str, pin: bool) -> list[str]:
+    """The hinge rule of :func:`energy_warnings`: a hinge that matters, mostly not bending."""
+    lines = []
     for hinge, share in energy.hinges.items() if pin else ():
         kinds = energy.hinge_kinds.get(hinge)
         if kinds is None or share <= HINGE_SHARE or kinds["bending"] >= BENDING_SHARE:
@@ -88,6 +98,103 @@ def energy_warnings(energy: ModeEnergy, label: str, pin: bool = True) -> list[st
                      f"{_percent(kinds['shear'])}): the PRB pin model, rigid along and across the neck, leaves that "
                      "compliance out (the compliance hinge model has it)")
     return lines
+
+
+#: The PRB models a static warning compares with the FE, and their names in its sentence.
+_PRB_NAMES = {"prb": "PRB", "prb_compliance": "PRB compliance"}
+
+
+def _stiffness_ratios(port: str, sources: dict) -> str:
+    """``its stiffness at input is 4.3 x the FE's (PRB compliance 1.6 x)``: each PRB model's over the FE's."""
+    fe = sources.get("fem", {}).get("port_stiffness", {}).get(port, np.nan)
+    ratios = [(label, sources[name]["port_stiffness"].get(port, np.nan) / fe) for name, label in _PRB_NAMES.items()
+              if name in sources and fe > 0]
+    ratios = [(label, r) for label, r in ratios if np.isfinite(r)]
+    if not ratios:
+        return f"no PRB model has a stiffness at {port} to set beside the FE's"
+    (first, r), rest = ratios[0], ratios[1:]
+    return (f"the {first} stiffness at {port} is {r:.2g} x the FE's"
+            + "".join(f" ({label} {q:.2g} x)" for label, q in rest))
+
+
+def static_energy_warnings(energy: ModeEnergy, port: str, sources: dict, pin: bool = True) -> list[str]:
+    """The sentences the module's two rules give for the FE deflection under a force at ``port``.
+
+    The bodies holding more than :data:`BODY_SHARE` of its strain energy (the links bend, which the PRB's rigid
+    links leave out: the sentence gives each PRB model's stiffness at the port over the FE's), and each hinge
+    holding more than :data:`HINGE_SHARE` with less than ``BENDING_SHARE`` of its own in bending (with ``pin``),
+    as :func:`energy_warnings` for a mode.
+
+    Parameters
+    ----------
+    energy : ModeEnergy
+        The shares of the FE deflection (:func:`flexdyn.fem.energy.port_energies`).
+    port : str
+        The port the force is at.
+    sources : dict
+        The statics of every model by source name (``statics_study(...)["sources"]``: ``fem``, ``prb``,
+        ``prb_compliance``, each with its ``port_stiffness``, N/m).
+    pin : bool
+        The pin PRB model is compared: the hinge rule applies (as :func:`energy_warnings`).
+
+    Returns
+    -------
+    list of str
+        One sentence per rule broken; empty when the PRB premises hold for this load case.
+
+    Examples
+    --------
+    >>> e = ModeEnergy({"pivot": 0.43}, {"lever": 0.34}, {"stack": 0.23}, {},
+    ...                hinge_kinds={"pivot": {"bending": 0.63, "axial": 0.0, "shear": 0.32, "other": 0.05}})
+    >>> sources = {"fem": {"port_stiffness": {"input": 8.48e4}}, "prb": {"port_stiffness": {"input": 3.63e5}},
+    ...            "prb_compliance": {"port_stiffness": {"input": 1.39e5}}}
+    >>> print(static_energy_warnings(e, "input", sources)[0])
+    force at input: the bodies hold 34 % of the strain energy (lever 34 %): the links bend, which the PRB's rigid \
+links leave out: the PRB stiffness at input is 4.3 x the FE's (PRB compliance 1.6 x)
+    """
+    label = f"force at {port}"
+    lines = []
+    if sum(energy.bodies.values()) > BODY_SHARE:
+        lines.append(f"{_bodies_hold(energy, label)}: the links bend, which the PRB's rigid links leave out: "
+                     + _stiffness_ratios(port, sources))
+    return lines + _hinge_warnings(energy, label, pin)
+
+
+def static_energy_study(fe_model, sources: dict, force: float = 1.0, pin: bool = True) -> dict:
+    """By port, the FE strain-energy shares of the deflection under a force there, and what they say.
+
+    The load cases of the statics' port stiffness (:func:`flexdyn.compare.statics.statics_study`): ``force`` at
+    each port along its direction, every other port free, the actuators' springs in place.
+
+    Parameters
+    ----------
+    fe_model : FEModel
+        The plane-stress FE model the statics ran on.
+    sources : dict
+        The statics of every model by source name (``statics_study(...)["sources"]``); the ports loaded are the
+        FE's (``sources["fem"]["port_stiffness"]``).
+    force : float
+        The force at each port, N.
+    pin : bool
+        The pin PRB model is compared: the hinge rule applies (:func:`static_energy_warnings`).
+
+    Returns
+    -------
+    dict
+        ``{port: {"hinges", "bodies", "springs" (shares of the strain energy, sum 1), "hinge_kinds" (each
+        hinge's split into bending, axial, shear, other), "strain_energy" (J, the work F u / 2), "warnings":
+        [str], "body_threshold", "bending_threshold"}}``; empty without the FE statics.
+    """
+    ports = list(sources.get("fem", {}).get("port_stiffness", {}))
+    if not ports:
+        return {}
+    out = {}
+    for port, e in port_energies(fe_model, ports, force).items():
+        shares = {key: value for key, value in e.to_dict().items()
+                  if key in ("hinges", "bodies", "springs", "hinge_kinds", "strain_energy")}
+        out[port] = {**shares, "warnings": static_energy_warnings(e, port, sources, pin),
+                     "body_threshold": BODY_SHARE, "bending_threshold": BENDING_SHARE}
+    return out
 
 
 def prb_mode_energy(model, shape: np.ndarray) -> ModeEnergy:

@@ -5,7 +5,11 @@
 every other port free, the actuators' springs in place): amplification, stiffness at every port, the stroke at
 the safety factor, and each hinge's peak stress, the FE von Mises maximum in the notch beside the closed-form
 stress-concentration estimate from the FE's own section forces at the neck (:func:`flexdyn.fem.static.
-neck_stresses`). :func:`output_frf` gives the receptance from the input port to the output of every model.
+neck_stresses`). For the FE deflection under a force at each port it gives the shares of the strain energy in the
+bodies, the hinges (bending, axial, shear) and the actuator springs, and warns when the bodies hold more than
+:data:`~flexdyn.compare.energy.BODY_SHARE`: the links bend, which the PRB's rigid links leave out
+(:func:`flexdyn.compare.energy.static_energy_study`). :func:`output_frf` gives the receptance from the input port
+to the output of every model.
 
 Examples
 --------
@@ -21,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from .energy import static_energy_study
 
 __all__ = ["DEFAULT_SAFETY_FACTOR", "input_port", "output_frf", "statics_study"]
 
@@ -89,9 +94,10 @@ def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, fo
     dict
         ``{"load": {"port", "force", "safety_factor", "allowable_stress"}, "sources": {name: {"port_stiffness",
         "amplification" ("in -> out": ratio), "stroke", "hinge_stresses", "hinge_rotations", "displacements"}},
-        "neck": {hinge: FE von_mises, principal, closed_form, kt, moment, axial, shear, at}, "skipped": {name:
-        reason}, "assumptions": [...]}`` in SI units (N/m, m, Pa, rad, N m, N); ``{}`` when the reference model
-        is missing or has no port.
+        "neck": {hinge: FE von_mises, principal, closed_form, kt, moment, axial, shear, at}, "energy": {port: FE
+        strain-energy shares and warnings, :func:`~flexdyn.compare.energy.static_energy_study`} (with the FE),
+        "skipped": {name: reason}, "assumptions": [...]}`` in SI units (N/m, m, Pa, rad, N m, N, J); ``{}`` when
+        the reference model is missing or has no port.
     """
     from .. import fem, prb
 
@@ -115,6 +121,8 @@ def statics_study(models: dict, safety_factor: float = DEFAULT_SAFETY_FACTOR, fo
             out["skipped"]["fem"] = str(error)
     for name, result in results.items():
         out["sources"][name] = _source(result)
+    if "fem" in results:
+        out["energy"] = static_energy_study(models["fem"], out["sources"], force, pin="prb" in models)
     first = next(iter(results.values()), None)
     out["load"] = dict(first.load) if first is not None else {"port": port, "force": force}
     out["assumptions"] = [f"load case: {force:g} N at {port} along its direction, every other port free, the "

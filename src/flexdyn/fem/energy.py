@@ -36,9 +36,10 @@ import numpy as np
 
 from .assembly import FEModel, _skfem_mesh, elastic_constants
 from .geometry import hinge_zone, local_coordinates
+from .modal import factorize
 
 __all__ = ["BENDING_SHARE", "ModeEnergy", "element_energies", "element_fields", "hinge_energy_kinds",
-           "modal_energies", "mode_energy", "stress_tensor"]
+           "modal_energies", "mode_energy", "port_energies", "stress_tensor"]
 
 #: A hinge whose strain energy is less than this share bending is "mostly axial/shear": the revolute PRB
 #: hinge (pure rotation, rigid along and across the neck) does not describe it.
@@ -344,6 +345,49 @@ def modal_energies(model: FEModel, modes, count: int | None = None) -> list[Mode
     shapes = np.asarray(modes.shapes)
     count = shapes.shape[1] if count is None else min(count, shapes.shape[1])
     return [mode_energy(model, shapes[:, k]) for k in range(count)]
+
+
+def port_energies(model: FEModel, ports: list[str] | None = None, force: float = 1.0, solver: str = "auto"
+                  ) -> dict[str, ModeEnergy]:
+    """:func:`mode_energy` of the static deflection under a force at each port, every other port free.
+
+    The load cases of :func:`flexdyn.fem.static`'s port stiffness: ``force`` along the port's direction at its
+    node, the actuators' springs in place, one factorisation of the stiffness for all of them. The deflection's
+    strain energy (``ModeEnergy.strain_energy``) is the work of the force, ``force u_p / 2``.
+
+    Parameters
+    ----------
+    model : FEModel
+        The assembled model (:func:`flexdyn.fem.build`), its mesh carrying the mechanism with its ports.
+    ports : list of str, optional
+        The ports to load (default: every port of the mechanism).
+    force : float
+        The force at each port, N.
+    solver : {"auto", "cholmod", "pardiso", "superlu"}
+        Sparse direct solver (:func:`flexdyn.fem.modal.factorize`).
+
+    Returns
+    -------
+    dict of str to ModeEnergy
+        By port, the shares of the strain energy in every hinge zone, moving body and actuator spring, and the
+        split of each hinge's by kind; empty when the mechanism has no port.
+
+    Examples
+    --------
+    >>> import flexdyn as fd
+    >>> mech = fd.load_example("single-hinge-lever")
+    >>> model = fd.fem.build(mech, fd.fem.mesh(mech, elements_across_neck=2, body_size=5e-3))
+    >>> e = port_energies(model)["tip"]
+    >>> e.hinges["H1"] > 0.9, round(2 * e.strain_energy * 4327, 2)      # the work F u / 2, F = 1 N, k 4327 N/m
+    (True, 1.0)
+    """
+    mech = model.mesh.mechanism
+    names = [p.name for p in mech.ports] if mech is not None and ports is None else list(ports or [])
+    if not names:
+        return {}
+    solve_k = factorize(model.K_free, solver)
+    return {name: mode_energy(model, solve_k(force * model.port_vector(name, parameter="ports")))
+            for name in names}
 
 
 def hinge_energy_kinds(model: FEModel, u_nodal: np.ndarray, strain: np.ndarray | None = None

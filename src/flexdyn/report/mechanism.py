@@ -16,8 +16,8 @@ from .document import Table
 from .html import HtmlDocument, HtmlSection
 from .versions import versions
 
-__all__ = ["dynamic_table", "energy_section", "energy_summary", "mechanism_document", "pretty", "statics_section",
-           "versions_section", "write_mechanism_report"]
+__all__ = ["dynamic_table", "energy_section", "energy_summary", "mechanism_document", "pretty", "static_energy_table",
+           "statics_section", "versions_section", "write_mechanism_report"]
 
 _PRETTY = figures.SOURCE_NAMES
 
@@ -408,6 +408,41 @@ def _frf_figure(frf: dict):
     return fig
 
 
+def static_energy_table(section, energy: dict) -> None:
+    """Where the FE strain energy of each port's load case is, and what it says about the rigid links.
+
+    One row per port (a force there, every other port free, as the port stiffness): the shares of the FE strain
+    energy in the hinges (and how each deforms), the bodies and the actuator springs; then the warnings of
+    :func:`flexdyn.compare.energy.static_energy_warnings`. Nothing is added without the FE statics.
+
+    Parameters
+    ----------
+    section : HtmlSection
+        The report section the table is added to (:meth:`HtmlDocument.section`).
+    energy : dict
+        ``statics_study(...)["energy"]`` (:func:`flexdyn.compare.energy.static_energy_study`).
+    """
+    if not energy:
+        return
+    rows = []
+    for port, e in energy.items():
+        kinds = "; ".join(f"{h}: bending {_percent(k['bending'])}, axial {_percent(k['axial'])}, shear "
+                          f"{_percent(k['shear'])}" for h, k in e["hinge_kinds"].items()
+                          if e["hinges"].get(h, 0) >= 0.01)
+        rows.append([port, _shares_text(e["hinges"]), kinds or "-", _shares_text(e["bodies"]) if e["bodies"] else "-",
+                     _shares_text(e["springs"]) if e["springs"] else "-", e["strain_energy"]])
+    threshold = next(iter(energy.values()))["body_threshold"]
+    section.table(["force at", "FE strain: hinges", "FE hinge deformation", "FE strain: bodies", "FE strain: springs",
+                   "work F u / 2 (J)"], rows,
+                  caption="Where the FE strain energy of each port's load case is (plane stress)",
+                  notes=["shares below 0.5 % are not listed; strain shares (hinges, bodies, springs) sum to 1",
+                         f"the PRB model's links are rigid: when the bodies hold more than {100 * threshold:g} % of "
+                         "the strain energy, their bending adds compliance the PRB stiffness leaves out"])
+    warnings = [w for e in energy.values() for w in e["warnings"]]
+    section.items(warnings or ["no load case breaks the PRB premises by these rules"],
+                  "What the shares say about the statics")
+
+
 def statics_section(doc: HtmlDocument, comparison) -> dict:
     """Amplification, port stiffness and stroke of every model, the neck stresses, and the FRF at the output.
 
@@ -445,6 +480,7 @@ def statics_section(doc: HtmlDocument, comparison) -> dict:
                      for p in ports]],
                   caption=f"Port stiffness (every other port free), amplification for a force at {load['port']}, "
                           f"stroke at safety factor {load.get('safety_factor', '-')}")
+    static_energy_table(section, study.get("energy") or {})
     neck = study.get("neck", {})
     hinges = list(dict.fromkeys([*neck, *(h for src in study["sources"].values() for h in src["hinge_stresses"])]))
     if hinges:
