@@ -303,10 +303,26 @@ def _material_lines(layout: _Layout) -> list[str]:
     """The elastic material, its density, and the solid section (with its thickness in 2D)."""
     mat = layout.model.material
     lines = ["*MATERIAL, NAME=MAT", "*ELASTIC", f"{mat.E:.12e}, {mat.nu:.12e}", "*DENSITY", f"{mat.rho:.12e}",
-             "*SOLID SECTION, ELSET=EALL, MATERIAL=MAT"]
+             *_section_comment(layout), "*SOLID SECTION, ELSET=EALL, MATERIAL=MAT"]
     if layout.dim == 2:
         lines.append(f"{layout.section:.12e}")
     return lines
+
+
+def _section_comment(layout: _Layout) -> list[str]:
+    """``**`` lines above a plane section: its thickness against the plate's, and how a load added to the deck is
+    scaled (the thin-section recipe makes a true plane-stress model but scales every force by section / b)."""
+    if layout.dim != 2:
+        return []
+    b = layout.model.thickness
+    if layout.scale == 1.0:
+        return [f"** The section is the plate thickness b = {b:.6e} m: forces are totals over the plate as they are."]
+    return [f"** Thin-section recipe (flexdyn docs/fem.md, CalculiX cross-check): the plate is b = {b:.6e} m thick,",
+            f"** the section below is {layout.section:.6e} m (the thinnest neck / {THIN_SECTION_DIVISOR:g}), so that",
+            "** CalculiX's one layer of expanded elements solves plane stress. Every force, lumped mass and spring",
+            f"** in this deck is the plate's times section / b = {layout.scale:.6e}: a force F on the plate",
+            f"** is written as F * {layout.scale:.6e} (*CLOAD), a reaction ccx prints is divided by it.",
+            "** Displacements, stresses and frequencies are the plate's (no scaling)."]
 
 
 def _tied_in_plane(layout: _Layout, carrier: int, node: int) -> list[str]:
