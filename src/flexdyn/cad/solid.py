@@ -331,13 +331,19 @@ def _check_across(elements_across_neck: float | None) -> None:
 
 
 def _import(gmsh, path: Path) -> None:
+    """The file's shapes into the model; OpenCASCADE's own report (``**** ERR StepFile``, on file descriptor 1)
+    kept off the terminal: one InputError says what is wrong."""
+    from ..fem.solid import quiet_stdout
+
     try:
-        gmsh.model.occ.importShapes(str(path))
+        with quiet_stdout():
+            gmsh.model.occ.importShapes(str(path))
     except Exception as error:  # gmsh raises a bare Exception with OpenCASCADE's words
         raise InputError(f"{path}: gmsh cannot read it as STEP ({error})", parameter="path") from None
     gmsh.model.occ.synchronize()
     if not gmsh.model.getEntities(3):
-        raise InputError(f"{path}: the STEP file holds no solid (a surface or a wire?)", parameter="path")
+        raise InputError(f"{path}: the STEP file holds no solid (a surface or a wire, or a syntax error "
+                         "OpenCASCADE skipped)", parameter="path")
 
 
 def _generate(gmsh, path: Path, size: float) -> None:
