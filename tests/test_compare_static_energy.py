@@ -104,6 +104,9 @@ def test_lever_bending_warns_with_the_consequence(lever):
     assert f"the PRB stiffness at input is {k['prb'] / k['fem']:.2g} x the FE's" in line
     assert f"(PRB compliance {k['prb_compliance'] / k['fem']:.2g} x)" in line
     assert k["prb"] / k["fem"] > 3                  # what the user saw: 3.63e5 against 8.48e4 N/m
+    # the numbers docs/report.md quotes (2 figures: the coarse mesh moves them by < 0.5 %)
+    assert (f"{100 * share:.2g}", f"{k['prb'] / k['fem']:.2g}", f"{k['prb_compliance'] / k['fem']:.2g}") == \
+        ("34", "4.3", "1.6")
     # the stack's own case: the stack takes the force, the lever neither bends nor warns
     assert study["energy"]["drive"]["springs"]["stack"] > 0.99 and not study["energy"]["drive"]["warnings"]
 
@@ -123,13 +126,39 @@ def test_shares_are_a_partition_and_plain_json(lever):
 def test_short_deep_lever_does_not_warn():
     # 15 x 16 mm lever, no stack: the pivot holds all but 0.1 % of the strain energy (the lever's bending,
     # F L^3 / (3 E I) = 1.9e-9 m/N, is 0.02 % of the FE compliance; the rest is the local field of the tip force)
-    text = re.sub(r"\[\[actuator\]\][^\[]*", "", LEVER)
-    text = (text.replace("[[2, -3], [52, -3], [52, 3], [2, 3]]", "[[2, -8], [17, -8], [17, 8], [2, 8]]")
-            .replace("at = [7, 3]", "at = [7, 8]").replace("at = [52, 0]", "at = [17, 0]"))
-    _, study = _statics(text)
+    _, study = _statics(_short_deep(re.sub(r"\[\[actuator\]\][^\[]*", "", LEVER)))
     for port, e in study["energy"].items():
         assert sum(e["bodies"].values()) < 0.01, port
         assert not e["warnings"], port
+
+
+def _short_deep(text: str) -> str:
+    return (text.replace("[[2, -3], [52, -3], [52, 3], [2, 3]]", "[[2, -8], [17, -8], [17, 8], [2, 8]]")
+            .replace("at = [7, 3]", "at = [7, 8]").replace("at = [52, 0]", "at = [17, 0]"))
+
+
+def test_point_force_of_the_stack_on_a_short_deep_lever():
+    # The same stack on the short deep lever: the lever's bending is negligible, but the stack acts on one node
+    # of the FE mesh, whose local field puts 7 % (this mesh) to 9 % (0.5 mm elements) of the strain energy in
+    # the lever, half or more of it within 3 mm of that node. The warning fires and its consequence is real:
+    # the compliance model, which has everything but the bodies, is 1.13 x as stiff as the FE (docs/report.md).
+    from flexdyn.fem.energy import element_energies
+    from flexdyn.fem.modal import factorize
+
+    mech, study = _statics(_short_deep(LEVER))
+    e = study["energy"]["input"]
+    share = sum(e["bodies"].values())
+    assert 0.05 < share < 0.10 and any("the bodies hold" in w for w in e["warnings"])
+    k = {n: s["port_stiffness"]["input"] for n, s in study["sources"].items()}
+    assert k["prb_compliance"] / k["fem"] == pytest.approx(1 / (1 - share), rel=0.06)  # the bodies' compliance
+    model = fd.fem.build(mech, fd.fem.mesh(mech, **MESH))
+    u = factorize(model.K_free)(model.port_vector("input"))
+    strain, _ = element_energies(model, model.expand(u))
+    mesh = model.mesh
+    lever = mesh.region == mesh.region_names.index("body:lever")
+    near = lever & (np.linalg.norm(mesh.nodes[mesh.cells].mean(axis=1) - [7e-3, 8e-3], axis=1) < 3e-3)
+    assert strain[near].sum() >= 0.5 * strain[lever].sum()
+    assert f"{k['prb_compliance'] / k['fem']:.3g}" == "1.13"
 
 
 def test_warning_without_prb_stiffness_says_so():
