@@ -8,7 +8,8 @@ What is read from the model space (blocks inserted there are exploded):
   entities on ``port`` starting at a port point (its direction);
 - names: TEXT and MTEXT on the layers ``bodies``, ``ground``, ``hinges``, ``port`` and ``sensor``.
 
-The drawing unit is ``$INSUNITS`` unless ``units`` is given; a unitless drawing needs ``units``.
+The drawing unit is ``$INSUNITS`` unless ``units`` is given; a unitless drawing needs ``units``. A ``units``
+that contradicts the unit the drawing declares is taken, with a warning (``Drawing.unit_warning``).
 """
 
 from __future__ import annotations
@@ -60,6 +61,9 @@ class Drawing:
         Where the unit came from (``$INSUNITS = 4`` or ``--units``).
     ignored : dict of str to int
         Entity types skipped, with their counts.
+    unit_warning : str or None
+        When ``units`` overrode a different unit the drawing declares: what it declares and by what factor every
+        length is read differently (None otherwise).
     """
 
     source: str
@@ -71,21 +75,33 @@ class Drawing:
     scale: float
     unit_source: str
     ignored: dict = field(default_factory=dict)
+    unit_warning: str | None = None
 
     def __repr__(self) -> str:
         return f"<Drawing {self.source}: {len(self.curves)} curves, unit {self.unit}>"
 
 
-def _units(doc, units: str | None, option: str) -> tuple[str, float, str]:
+def _units(doc, units: str | None, option: str, path: Path) -> tuple[str, float, str]:
     """The drawing unit: ``units`` if given, else ``$INSUNITS``; (name, metres per unit, where it came from)."""
+    code = int(doc.header.get("$INSUNITS", 0))
     if units is not None:
         return units, float(to_si(f"1 ({units})", "m", name=option)), option
-    code = int(doc.header.get("$INSUNITS", 0))
     if code not in _INSUNITS:
-        raise InputError(f"the drawing states no length unit flexdyn knows ($INSUNITS = {code}): give its unit "
+        raise InputError(f"{path}: the drawing states no length unit flexdyn knows ($INSUNITS = {code}): give its unit "
                          f"with {option} (mm, in, ...)", parameter="units")
     name, scale = _INSUNITS[code]
     return name, scale, f"$INSUNITS = {code}"
+
+
+def _override(doc, path: Path, unit: str, scale: float, option: str) -> str | None:
+    """The warning when ``option`` gives a unit other than the one the drawing declares (None when they agree or
+    the drawing declares none): the user's word is taken, and told what it changes."""
+    code = int(doc.header.get("$INSUNITS", 0))
+    if code not in _INSUNITS or math.isclose(_INSUNITS[code][1], scale, rel_tol=1e-12):
+        return None
+    declared, factor = _INSUNITS[code][0], scale / _INSUNITS[code][1]
+    return (f"{path.name} declares its unit as {declared} ($INSUNITS = {code}); {option} {unit} overrides it: "
+            f"every length is read {factor:.6g} times what the drawing says (drop {option} to use {declared})")
 
 
 def _xy(vec, scale: float) -> np.ndarray:
@@ -186,7 +202,8 @@ def read_dxf(path: str | Path, *, units: str | None = None, layer: str | None = 
     """
     path = Path(path)
     doc = _open(path)
-    unit, scale, unit_source = _units(doc, units, units_option)
+    unit, scale, unit_source = _units(doc, units, units_option, path)
+    unit_warning = _override(doc, path, unit, scale, units_option) if units is not None else None
     curves, points, arrows, texts, ignored = [], {"port": [], "sensor": [], "ground": []}, [], [], Counter()
     for e, on in _entities(doc.modelspace()):
         kind, key = e.dxftype(), on.strip().lower()
@@ -208,4 +225,4 @@ def read_dxf(path: str | Path, *, units: str | None = None, layer: str | None = 
         raise InputError(f"{path}: no outline{where} (no LINE, ARC, CIRCLE, ELLIPSE, polyline or SPLINE in the "
                          "model space)", parameter="drawing")
     return Drawing(str(path), tuple(curves), points, tuple(arrows), tuple(texts), unit, scale, unit_source,
-                   dict(ignored))
+                   dict(ignored), unit_warning)

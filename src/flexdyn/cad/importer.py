@@ -81,13 +81,22 @@ class DxfImport:
         return fig
 
 
-def _formatter(drawing: Drawing):
+def _formatter(drawing: Drawing, extent: float):
+    """Lengths and points in the drawing's unit to 6 digits for messages; a coordinate below 1e-9 of the drawing's
+    extent (m) shown as 0: the round-off of an arc's end (sin 180 deg = 1.2e-16) is no position the drawing means
+    (as :mod:`flexdyn.mechanism.validation` shows points)."""
     def fmt(value) -> str:
         if np.ndim(value) == 0:
             return f"{float(value) / drawing.scale:.6g} {drawing.unit}"
-        x, y = np.asarray(value, dtype=float) / drawing.scale
+        x, y = (c / drawing.scale if abs(c) >= 1e-9 * extent else 0.0 for c in np.asarray(value, dtype=float))
         return f"({x:.6g}, {y:.6g}) {drawing.unit}"
     return fmt
+
+
+def _named(error: InputError, source: str) -> InputError:
+    """``error`` with the drawing's file in front, unless its message names it already."""
+    message = str(error)
+    return error if source in message else InputError(f"{source}: {message}", parameter=error.parameter)
 
 
 def _cut(region, necks: list[Neck], tol: float) -> list:
@@ -375,8 +384,17 @@ def import_dxf(path: str | Path, *, thickness: float, material: str, ground=(), 
     """
     options = {"units": "units", "ground": "ground", **(options or {})}
     drawing = read_dxf(path, units=units, layer=layer, units_option=options["units"])
-    fmt = _formatter(drawing)
+    try:
+        return _recognised(drawing, path, thickness=thickness, material=material, ground=ground,
+                           tolerance=tolerance, name=name)
+    except InputError as error:
+        raise _named(error, drawing.source) from None
+
+
+def _recognised(drawing: Drawing, path, *, thickness: float, material: str, ground, tolerance, name) -> DxfImport:
+    """:func:`import_dxf` after reading: the outline's loops, necks, bodies, marks, and the description."""
     extent = _extent(drawing)
+    fmt = _formatter(drawing, extent)
     tol = 1e-6 * extent if tolerance is None else float(tolerance) * drawing.scale
     loops, region = part_region(join_loops(drawing.curves, tol, fmt), fmt)
     necks = find_necks(loops, region, tol, fmt)
@@ -390,7 +408,8 @@ def import_dxf(path: str | Path, *, thickness: float, material: str, ground=(), 
     fixed, why = _fixed(drawing, pieces, ground, reach, fmt)
     names = _body_names(drawing, pieces, fixed, reach)
     ports, sensors, notes = _ports(drawing, pieces, names, reach, 0.05 * extent, fmt)
-    notes = [f"fixed: {', '.join(names[k] for k in sorted(fixed))}, {why}", *notes]
+    notes = [*([f"warning: {drawing.unit_warning}"] if drawing.unit_warning else []),
+             f"fixed: {', '.join(names[k] for k in sorted(fixed))}, {why}", *notes]
     data = {"name": name or Path(path).stem, "description": f"imported from the drawing {Path(path).name}",
             "length_unit": "m", "material": material, "plate": {"thickness": float(thickness)},
             "body": [_body_entry(names[k], p, k in fixed) for k, p in enumerate(pieces)],

@@ -10,6 +10,7 @@ Example::
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import typer
@@ -58,6 +59,10 @@ def _targets(out: Path, figure: bool) -> list[Path]:
     if out.is_dir():
         raise InputError(f"--out {out}: is a folder; give the description file to write (e.g. mech.toml)",
                          parameter="out")
+    if out.suffix.lower() != ".toml":
+        raise InputError(f"--out {out}: flexdyn import writes a TOML description, whose name ends in .toml "
+                         f"({out.suffix or 'no suffix'} given): name it {out.with_suffix('.toml').name}",
+                         parameter="out")
     stem = out.with_name(f"{out.stem}-hinges")
     targets = [out, *([stem.with_name(f"{stem.name}.svg"), stem.with_name(f"{stem.name}.png")] if figure else [])]
     for target in targets:
@@ -92,7 +97,8 @@ def _print(result, written: list[Path]) -> None:
                        f"{body.mass / mech.material.rho / mech.thickness * 1e6:.6g}")
     console.print(bodies)
     for note in result.notes:
-        console.print(f"note: {escape(note)}")
+        if not note.startswith("warning: "):  # printed on standard error already
+            console.print(f"note: {escape(note)}")
     console.print(f"unit {unit} ({result.drawing.unit_source}); wrote {', '.join(str(p) for p in written)}")
 
 
@@ -101,7 +107,7 @@ def import_drawing(
     thickness: str = typer.Option(..., "--thickness", help="Plate thickness with its unit ('10mm')."),
     material: str = typer.Option(..., "--material", help="Material preset ('AISI 1045'; flexdyn check lists "
                                  "the presets in docs/mechanism.md)."),
-    out: Path = typer.Option(..., "--out", help="The description (TOML) to write."),
+    out: Path = typer.Option(..., "--out", help="The description to write (NAME.toml; missing folders are made)."),
     ground: list[str] = typer.Option(None, "--ground", help="X,Y in the drawing's unit: the body containing the "
                                      "point is fixed; repeat for several (default: the layer 'ground', else "
                                      "the largest body)."),
@@ -127,6 +133,9 @@ def import_drawing(
         result = import_dxf(drawing, thickness=_thickness(thickness), material=material,
                             ground=[_point(g) for g in ground or []], layer=layer, units=units,
                             tolerance=tolerance, name=name, options=_OPTIONS)
+        for note in result.notes:
+            if note.startswith("warning: "):  # a unit given against the drawing's: said, also with --json
+                print(note, file=sys.stderr)
         drawn = None
         if figure:
             clock("figure: the hinges over the outline")
