@@ -19,7 +19,8 @@ from . import curves as cv
 from ._occ import occ_model
 from .outline import cut_outline, hinge_flanks
 
-__all__ = ["FORMATS", "export", "plate_volume", "step_volume", "write_dxf", "write_inp", "write_step", "write_svg"]
+__all__ = ["FORMATS", "SUFFIXES", "dropped", "export", "format_for", "plate_volume", "step_volume", "write_dxf",
+           "write_inp", "write_step", "write_svg"]
 
 #: The export formats and what each writes.
 FORMATS = {"dxf": "the cut outline with true arcs, and layers for bodies, hinges, ports (wire EDM, CAD)",
@@ -27,7 +28,129 @@ FORMATS = {"dxf": "the cut outline with true arcs, and layers for bodies, hinges
            "step": "the plate extruded to its thickness (gmsh's OpenCASCADE kernel)",
            "inp": "the CalculiX input deck of the FE model (modal)"}
 
+#: The file name endings of each format (the first is the one to suggest).
+SUFFIXES = {"dxf": (".dxf",), "svg": (".svg",), "step": (".step", ".stp"), "inp": (".inp",)}
+
 _INSUNITS = {"mm": (4, 1e-3), "m": (6, 1.0), "in": (1, 0.0254), "um": (13, 1e-6), "cm": (5, 1e-2)}
+
+
+def format_for(path: str | Path, format: str | None = None, option: str = "path") -> str:
+    """The format to write ``path`` in: ``format`` when its suffix is that format's, else the format of the suffix.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write.
+    format : {"dxf", "svg", "step", "inp"}, optional
+        The format asked for (default: the one the suffix names).
+    option : str
+        How the caller names ``path`` in messages (the command line: ``--out``).
+
+    Returns
+    -------
+    str
+        A key of :data:`FORMATS`.
+
+    Raises
+    ------
+    InputError
+        ``path`` is a folder, its suffix is another format's, or names none (and ``format`` is not given).
+
+    Examples
+    --------
+    >>> format_for("lever.STP"), format_for("lever.dxf", "dxf")
+    ('step', 'dxf')
+    >>> format_for("lever.dxf", "svg", "--out")
+    Traceback (most recent call last):
+        ...
+    flexdyn.errors.InputError: --out lever.dxf: ends in .dxf, a DXF file's name, but the format is svg (an SVG file, ...
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{option} {path}: is a folder; give the file to write (e.g. {path / 'part.dxf'})",
+                         parameter="path")
+    suffix = path.suffix.lower()
+    named = next((f for f, ends in SUFFIXES.items() if suffix in ends), None)
+    if format is not None and format not in FORMATS:
+        raise InputError(f"format '{format}': must be one of {', '.join(FORMATS)}", parameter="format")
+    if format is not None and named == format:
+        return format
+    if format is None and named is not None:
+        return named
+    ends = " or ".join(SUFFIXES[format]) if format else None
+    what = f"ends in {suffix}, a{'n' if named in ('svg', 'inp') else ''} {named.upper()} file's name" if named \
+        else (f"ends in {suffix}, no format's name" if suffix else "has no suffix")
+    if format is None:
+        raise InputError(f"{option} {path}: {what}; name the file for the format to write "
+                         f"({', '.join(e for ends in SUFFIXES.values() for e in ends)})", parameter="format")
+    kind = "a" + ("n" if format in ("svg", "inp") else "") + f" {format.upper()} file"
+    raise InputError(f"{option} {path}: {what}, but the format is {format} ({kind}, whose name ends in {ends}): "
+                     f"name it {path.with_suffix(SUFFIXES[format][0]).name}"
+                     + (f" or give --format {named}" if named else ""), parameter="format")
+
+
+def dropped(mech, format: str) -> tuple[str, ...]:
+    """What of ``mech`` a file of ``format`` cannot carry, one line per kind (empty when it carries everything).
+
+    Parameters
+    ----------
+    mech : Mechanism
+        The description.
+    format : {"dxf", "svg", "step", "inp"}
+        The file written.
+
+    Returns
+    -------
+    tuple of str
+        E.g. "the actuator 'piezo' (stiffness 2e+07 N/m ...)": a description read back from the file lacks them.
+
+    Examples
+    --------
+    >>> import flexdyn as fd
+    >>> for line in dropped(fd.load_example("single-hinge-lever"), "svg"):
+    ...     print(line)
+    the material (AISI 1045) and the plate thickness (10 mm)
+    the ports 'tip'
+    the damping: modal damping ratios 0.0088
+    """
+    kinds = {"dxf": ("material", "point masses", "actuators", "damping"),
+             "svg": ("material", "ports", "sensors", "point masses", "actuators", "damping"),
+             "step": ("names", "material", "ports", "sensors", "point masses", "actuators", "damping"),
+             "inp": ("damping",)}[format]
+    lines = []
+    for kind in kinds:
+        line = _dropped_line(mech, kind, format)
+        if line:
+            lines.append(line)
+    return tuple(lines)
+
+
+def _dropped_line(mech, kind: str, format: str) -> str | None:
+    """One line of :func:`dropped`, or None when ``mech`` has nothing of ``kind``."""
+    names = lambda items: ", ".join(f"'{i.name}'" for i in items)  # noqa: E731
+    if kind == "material":
+        plate = "" if format == "step" else f" and the plate thickness ({mech.thickness * 1e3:.6g} mm)"
+        hint = ": give them to flexdyn import as --material and --thickness" if format == "dxf" else ""
+        return f"the material ({mech.material.name}){plate}{hint}"
+    if kind == "names":
+        return "the names of the bodies, hinges and ports, and which bodies are fixed (one solid)"
+    if kind == "ports" and mech.ports:
+        return f"the ports {names(mech.ports)}"
+    if kind == "sensors" and mech.sensors:
+        return f"the sensors {names(mech.sensors)} and their masses"
+    if kind == "point masses" and mech.point_masses:
+        return f"the point masses {names(mech.point_masses)} ({sum(p.mass for p in mech.point_masses) * 1e3:.6g} g)"
+    if kind == "actuators" and mech.actuators:
+        return f"the actuators {names(mech.actuators)} (" + ", ".join(
+            f"{a.stiffness:.4g} N/m" for a in mech.actuators) + "): their stiffness and moving mass"
+    if kind == "damping":
+        hinges = [h for h in mech.hinges if h.damping]
+        parts = ([mech.damping.description] if mech.damping.modal or mech.damping.rayleigh else []) + \
+            ([f"the hinge dampers {names(hinges)}"] if hinges else []) + \
+            ([f"the actuator damping of {names([a for a in mech.actuators if a.damping])}"]
+             if any(a.damping for a in mech.actuators) else [])
+        return f"the damping: {'; '.join(parts)}" if parts else None
+    return None
 
 
 def _unit(units: str) -> tuple[int, float]:
@@ -288,11 +411,30 @@ def step_volume(path: str | Path) -> float:
     Returns
     -------
     float
+
+    Raises
+    ------
+    InputError
+        The file is missing, OpenCASCADE cannot read it, or it holds no solid (its own report is kept off the
+        terminal: one message says it).
     """
+    from ..fem.solid import quiet_stdout  # OpenCASCADE's STEP reader prints its errors on file descriptor 1
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no such file", parameter="path")
     with occ_model(f"flexdyn-read-{id(path)}") as gmsh:
-        entities = gmsh.model.occ.importShapes(str(path))
+        try:
+            with quiet_stdout():
+                entities = gmsh.model.occ.importShapes(str(path))
+        except Exception as error:  # gmsh raises a bare Exception with OpenCASCADE's last error
+            raise InputError(f"{path}: not a STEP file OpenCASCADE reads ({error})", parameter="path") from None
         gmsh.model.occ.synchronize()
-        return float(sum(gmsh.model.occ.getMass(d, t) for d, t in entities if d == 3))
+        solids = [(d, t) for d, t in entities if d == 3]
+        if not solids:
+            raise InputError(f"{path}: no solid in the STEP file (OpenCASCADE read {len(entities)} shapes: not a "
+                             "STEP file of a part, or a syntax error in it)", parameter="path")
+        return float(sum(gmsh.model.occ.getMass(d, t) for d, t in solids))
 
 
 def write_inp(mech, path: str | Path, idealization: str = "plane-stress", n_modes: int = 6,

@@ -44,9 +44,11 @@ _WHAT = {Format.dxf: "DXF outline (ezdxf)", Format.svg: "SVG outline", Format.st
 
 def export(
     file: str = typer.Argument(..., help="Mechanism description (TOML) or a shipped example name."),
-    format: Format = typer.Option(..., "--format", help="dxf (cut outline, true arcs, layers for bodies, hinges, "
-                                  "ports), svg, step (the plate, OpenCASCADE), inp (CalculiX deck, modal)."),
-    out: Path = typer.Option(..., "--out", help="The file to write."),
+    format: Format | None = typer.Option(None, "--format", help="dxf (cut outline, true arcs, layers for bodies, "
+                                         "hinges, ports), svg, step (the plate, OpenCASCADE), inp (CalculiX deck, "
+                                         "modal); default: the one --out's suffix names."),
+    out: Path = typer.Option(..., "--out", help="The file to write; its suffix is the format's (.dxf, .svg, "
+                             ".step or .stp, .inp). Missing folders are made."),
     units: Units = typer.Option(Units.mm, "--units", help="Drawing unit of the DXF."),
     idealization: str = typer.Option("plane-stress", "--idealization", help="inp: plane-stress, plane-strain "
                                      "or 3d."),
@@ -60,23 +62,26 @@ def export(
     if idealization not in ("plane-stress", "plane-strain", "3d"):
         raise InputError(f"--idealization {idealization}: must be plane-stress, plane-strain or 3d",
                          parameter="idealization")
-    check_file(out, "--out")  # before the work: a file flexdyn did not write is never replaced
-    options = {"idealization": idealization, "n_modes": modes, "elements_across_neck": elements_across_neck} \
-        if format is Format.inp else {}
     with stage_clock(json_output) as clock:
         clock(f"load {file}")
-        from ..cad.export import FORMATS  # shapely and the writers: part of the first stage, not before it
+        from ..cad.export import FORMATS, dropped, format_for  # shapely and the writers: part of the first stage
         from ..cad.export import export as write
 
+        check_file(out, "--out")  # before the work: a file flexdyn did not write is never replaced
+        format = Format(format_for(out, None if format is None else format.value, "--out"))
+        options = {"idealization": idealization, "n_modes": modes, "elements_across_neck": elements_across_neck} \
+            if format is Format.inp else {}
         mech = load_mechanism(file, overrides=set_)
         clock(f"{_WHAT[format]} of {file}")
         with output_file(out, format.value, "--out") as part:  # all or nothing, also when killed
             write(mech, format.value, part, units=units.value, **options)
-    path = out
+    notes = [f"not in the {format.value.upper()}: {line}" for line in dropped(mech, format.value)]
     if json_output:
-        print_json({"file": str(path), "format": format.value, "what": FORMATS[format.value]})
+        print_json({"file": str(out), "format": format.value, "what": FORMATS[format.value], "notes": notes})
         return
-    console.print(f"wrote {path}: {FORMATS[format.value]}", markup=False)
+    console.print(f"wrote {out}: {FORMATS[format.value]}", markup=False)
+    for note in notes:
+        console.print(f"note: {note}", markup=False)
 
 
 def register(app: typer.Typer) -> None:
