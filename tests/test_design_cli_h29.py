@@ -148,3 +148,14 @@ def test_an_entrys_unit_is_the_si_name_of_its_dimension(lever_file):
 
     with pytest.raises(InputError, match=r"hinge\.leaf\.axis is an angle"):
         parse_varies(tpl, ["hinge.leaf.axis=0:10:2"])
+
+
+def test_a_space_too_large_to_hold_is_refused_before_it_is_built(capsys):
+    # 10 million designs took 2.4 GB within 12 s with nothing printed; refused at once now (exit 2)
+    assert main(["sweep", "single-hinge-lever", "--vary", "t=0.4 mm:0.6 mm:10000000"]) == 2
+    err = capsys.readouterr().err.replace("\n", " ")
+    assert "10,000,000 points (t 10000000)" in err and "1,000,000" in err and "about 30 GB" in err
+    with pytest.raises(InputError, match="t 2000 x R 1000"):
+        from flexdyn.design.space import design_points, parse_vary
+
+        design_points([parse_vary("t=0.4 mm:0.6 mm:2000", "m"), parse_vary("R=1 mm:2 mm:1000", "m")])

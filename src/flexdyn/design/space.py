@@ -31,13 +31,19 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["DESIGNS", "MAX_POINTS", "Vary", "check_units_written", "design_points", "parse_vary", "quantity"]
+__all__ = ["BYTES_PER_POINT", "DESIGNS", "MAX_POINTS", "Vary", "check_units_written", "design_points", "parse_vary",
+           "quantity"]
 
 #: The kinds of design space.
 DESIGNS: tuple[str, ...] = ("grid", "lhs", "sobol")
 
-#: A sweep visits at most this many designs (a grid multiplies its counts).
-MAX_POINTS = 10_000_000
+#: A sweep visits at most this many designs (a grid multiplies its counts): a sweep keeps every design's point and
+#: row in memory (about 3 kB each, measured on single-hinge-lever: 15 MB more for 5000 more designs), and a PRB
+#: design takes a few ms, so a million is 3 GB and about an hour of one core.
+MAX_POINTS = 1_000_000
+
+#: Memory a design of a sweep holds, bytes (see :data:`MAX_POINTS`), for the estimate of a refused space.
+BYTES_PER_POINT = 3e3
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*(\.[A-Za-z0-9_\-]+)*$")
 
@@ -325,4 +331,13 @@ def _check_space(varies: Sequence[Vary], design: str, samples: int | None) -> No
                              parameter="samples")
         total = samples
     if total > MAX_POINTS:
-        raise InputError(f"the design has {total} points, more than {MAX_POINTS}; use fewer", parameter="vary")
+        raise InputError(_too_many(varies, design, total), parameter="samples" if design != "grid" else "vary")
+
+
+def _too_many(varies: Sequence[Vary], design: str, total: int) -> str:
+    """Why a space of ``total`` points is refused: the count, how it came, the memory it would take, the fix."""
+    how = " x ".join(f"{v.name} {v.count}" for v in varies) if design == "grid" else f"--samples {total}"
+    fix = ("smaller COUNTs (a coarse grid, then a finer one around the designs that matter) or --design lhs "
+           "--samples N") if design == "grid" else "fewer --samples"
+    return (f"the design space has {total:,} points ({how}), more than the {MAX_POINTS:,} a sweep takes: it keeps "
+            f"every design in memory (about {total * BYTES_PER_POINT / 1e9:.3g} GB here); use {fix}")
