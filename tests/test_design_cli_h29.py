@@ -159,3 +159,15 @@ def test_a_space_too_large_to_hold_is_refused_before_it_is_built(capsys):
         from flexdyn.design.space import design_points, parse_vary
 
         design_points([parse_vary("t=0.4 mm:0.6 mm:2000", "m"), parse_vary("R=1 mm:2 mm:1000", "m")])
+
+
+def test_an_invalid_design_met_by_optimize_is_said_once(lever_file):
+    # a 40 mm neck fails both end faces (and the loader says each); the message names the first and counts the rest
+    from flexdyn.design.optimize import optimize
+    from flexdyn.mechanism import template
+
+    with pytest.raises(InputError) as info:
+        optimize(template(str(lever_file)), ["t=0.3 mm:40 mm"], "max f1", fem=False)
+    message = str(info.value)
+    assert message.count("does not lie on the boundary") == 1, message
+    assert "(and 1 more problem: flexdyn check" in message and "--set 't=0.04 m'" in message

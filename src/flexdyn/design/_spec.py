@@ -50,9 +50,13 @@ def invalid_design(tpl, vs: Sequence[Variable], values, error: Exception, advice
     """The error of a design the search reached that is not valid: the design, the loader's message (without the
     file, which the command line puts in front) and ``advice``."""
     at = ", ".join(f"{v.name} = {x:.6g}" for v, x in zip(vs, values, strict=True))
-    lines = str(error).splitlines()
     where = f"{getattr(tpl, 'where', '')}: "
-    text = "; ".join(line.removeprefix(where) for line in lines)
+    lines = list(dict.fromkeys(line.removeprefix(where) for line in str(error).splitlines() if line.strip()))
+    text = lines[0] if lines else str(error)
+    if len(lines) > 1:  # one design's problems, often one per hinge face: the first, and how many more
+        sets = " ".join(f"--set '{v.name}={f'{x:.6g} {v.unit}'.strip()}'" for v, x in zip(vs, values, strict=True))
+        file = getattr(tpl, "where", "") or "FILE"
+        text += f" (and {len(lines) - 1} more problem{'s' if len(lines) > 2 else ''}: flexdyn check {file} {sets})"
     return InputError(f"vary: the design at {at} (SI) is not valid: {text}; {advice}", parameter="vary")
 
 
