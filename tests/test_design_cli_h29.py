@@ -171,3 +171,14 @@ def test_an_invalid_design_met_by_optimize_is_said_once(lever_file):
     message = str(info.value)
     assert message.count("does not lie on the boundary") == 1, message
     assert "(and 1 more problem: flexdyn check" in message and "--set 't=0.04 m'" in message
+
+
+def test_tolerance_says_what_each_tol_was_read_as(capsys):
+    argv = ["tolerance", "single-hinge-lever", "--tol", "t=±10 um", "--tol", "R=uniform(±0.1 mm)", "--samples", "8",
+            "--sobol-samples", "0"]
+    assert main(argv) == 0
+    out = " ".join(capsys.readouterr().out.split())           # rich wraps the lines at the terminal's width
+    assert "t: normal about 0.6 mm, std 0.01 mm" in out
+    assert "R: uniform on 4.7 mm ± 0.1 mm (std 0.05774 mm)" in out          # 0.1 / sqrt(3)
+    assert "a ± outside uniform(...) is read as a normal std" in out
+    assert "not computed (--sobol-samples 0)" in out and "sobol_samples=0" not in out

@@ -30,7 +30,24 @@ from ._design import (
 __all__ = ["register", "tolerance"]
 
 
-def _print(result) -> None:
+def _tolerances(data: dict, units: dict, texts: list[str]) -> list[str]:
+    """What each tolerance was read as (a normal std or a uniform half-width), and what a bare ± means."""
+    from ..design.plots import display_unit
+
+    lines = []
+    for name, t in data["parameters"].items():
+        unit, factor = display_unit(units[name])
+        shown = "" if unit in ("", "1") else f" {unit}"
+        nominal, width, std = (format_number(v * factor, ".4g") + shown for v in (t["nominal"], t["width"], t["std"]))
+        lines.append(f"{name}: normal about {nominal}, std {width}" if t["distribution"] == "normal" else
+                     f"{name}: uniform on {nominal} ± {width} (std {std})")
+    if any(("±" in x or "+-" in x or "+/-" in x) and "uniform" not in x.lower() for x in texts):
+        lines.append("a ± outside uniform(...) is read as a normal std; a drawing's ± limits are "
+                     "NAME=uniform(±HALF), or a std of a third of them for a process within ±3 std")
+    return lines
+
+
+def _print(result, texts: list[str]) -> None:
     from rich.table import Table
 
     from ..design.plots import display_unit
@@ -38,6 +55,7 @@ def _print(result) -> None:
     data = result.to_dict()
     console.print(f"{data['source']}: {_designs(data)}; {data['failed']} of the Monte-Carlo designs invalid; "
                   f"{data['wall_time']:.3g} s")
+    console.print(escape("tolerances: " + "; ".join(_tolerances(data, result.units, texts))))
     console.print(f"executed {data['executed']}")
     if data["first_error"]:
         console.print(f"the first invalid design: {escape(data['first_error'])}")
@@ -70,7 +88,8 @@ def _print(result) -> None:
         sens.add_row(out, *cells)
     console.print(sens)
     if data["sobol_note"]:
-        console.print(f"Sobol' indices: {data['sobol_note']}")
+        note = data["sobol_note"].replace("(sobol_samples=0)", "(--sobol-samples 0)")  # the option's own name
+        console.print(f"Sobol' indices: {escape(note)}")
     if data["files"]:
         console.print(f"wrote {len(data['files'])} files to {Path(data['files'][0]).parent}")
 
@@ -121,7 +140,7 @@ def tolerance(
     if json_output:
         print_json(result.to_dict())
         return
-    _print(result)
+    _print(result, list(tol))
 
 
 def register(app: typer.Typer) -> None:
