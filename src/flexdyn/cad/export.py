@@ -78,6 +78,7 @@ def format_for(path: str | Path, format: str | None = None, option: str = "path"
     if format is None and named is not None:
         return named
     ends = " or ".join(SUFFIXES[format]) if format else None
+    flag = "--format" if option.startswith("--") else "format"
     what = f"ends in {suffix}, a{'n' if named in ('svg', 'inp') else ''} {named.upper()} file's name" if named \
         else (f"ends in {suffix}, no format's name" if suffix else "has no suffix")
     if format is None:
@@ -86,7 +87,7 @@ def format_for(path: str | Path, format: str | None = None, option: str = "path"
     kind = "a" + ("n" if format in ("svg", "inp") else "") + f" {format.upper()} file"
     raise InputError(f"{option} {path}: {what}, but the format is {format} ({kind}, whose name ends in {ends}): "
                      f"name it {path.with_suffix(SUFFIXES[format][0]).name}"
-                     + (f" or give --format {named}" if named else ""), parameter="format")
+                     + (f" or give {flag} {named}" if named else ""), parameter="format")
 
 
 def dropped(mech, format: str) -> tuple[str, ...]:
@@ -466,17 +467,17 @@ def write_inp(mech, path: str | Path, idealization: str = "plane-stress", n_mode
     return write_deck(model, path, analysis="modal", n_modes=n_modes)
 
 
-def export(mech, format: str, path: str | Path, units: str = "mm", **options) -> Path:
+def export(mech, format: str | None, path: str | Path, units: str = "mm", **options) -> Path:
     """Write ``mech`` in one of :data:`FORMATS`.
 
     Parameters
     ----------
     mech : Mechanism
         The description.
-    format : {"dxf", "svg", "step", "inp"}
-        What to write.
+    format : {"dxf", "svg", "step", "inp"} or None
+        What to write (None: the format ``path``'s suffix names).
     path : str or Path
-        The file.
+        The file; its suffix is the format's (:data:`SUFFIXES`).
     units : str
         The DXF's drawing unit.
     **options
@@ -485,9 +486,13 @@ def export(mech, format: str, path: str | Path, units: str = "mm", **options) ->
     Returns
     -------
     Path
+
+    Raises
+    ------
+    InputError
+        ``format`` is none of :data:`FORMATS`, or ``path``'s suffix is another format's (:func:`format_for`).
     """
-    if format not in FORMATS:
-        raise InputError(f"format '{format}': must be one of {', '.join(FORMATS)}", parameter="format")
+    format = format_for(path, format)
     if format == "dxf":
         return write_dxf(mech, path, units=units)
     if format == "svg":
