@@ -29,8 +29,8 @@ _HELP = (
 
 
 #: The flag of each Python parameter of the identification API that this command takes.
-_FLAGS = {"band": "--band", "channel": "--channel", "fs": "--fs", "interval": "--interval", "method": "--method",
-          "modes": "--modes", "quantity": "--quantity", "start": "--start"}
+_FLAGS = {"band": "--band", "channel": "--channel", "detrend": "--detrend", "fs": "--fs", "interval": "--interval",
+          "method": "--method", "modes": "--modes", "quantity": "--quantity", "start": "--start"}
 
 #: The hint for command-line users some API messages end with: dropped once the flag replaces the parameter.
 _CLI_HINT = re.compile(r" \(on the command line: [^)]*\)")
@@ -271,6 +271,9 @@ def damping(
     start: Annotated[str | None, typer.Option(
         "--start", metavar="TIME", help="onset of the free decay (the release or impact), from each record's first "
         "sample, e.g. '0.1 s' (default: found from the force or the response)")] = None,
+    detrend: Annotated[str, typer.Option(
+        help="auto|constant|linear|none: offset (constant), offset and a sensor's drift (linear), or the offset "
+             "and the drift when the record drifts (auto)")] = "auto",
     fs: Annotated[str | None, typer.Option(help="sampling rate when the file has no time column")] = None,
     quantity: Annotated[str | None, typer.Option(help="acceleration|velocity|displacement")] = None,
     interval: Annotated[str, typer.Option(help="before/after interval: welch|bootstrap")] = "welch",
@@ -296,7 +299,7 @@ def damping(
             else:
                 before, after = _file_records(before_files, after_files, channel, fs, quantity)
             study = damping_study(before, after, method=method, band=band_hz, modes=_parse_modes(modes),
-                                  start=_parse_start(start), interval=interval, progress=clock)
+                                  start=_parse_start(start), detrend=detrend, interval=interval, progress=clock)
         except InputError as error:
             raise _with_flags(error) from None
         if out is not None:

@@ -92,11 +92,15 @@ def _energy(amplitude, sigma, duration):
 def _screen(sigma, omega, amplitude, duration, band: BandPass | None):
     """Split pencil poles into (keep, nuisance, dropped): growing, too slow, too damped, out of band."""
     frequency, zeta = modal_from_pole(sigma, omega)
-    keep, nuisance, dropped = [], [], []
+    keep, nuisance, dropped, tones = [], [], [], []
     for k in range(len(sigma)):
         f, z, amp = float(frequency[k]), float(zeta[k]), float(abs(amplitude[k]))
         if sigma[k] <= 0:
-            dropped.append(DroppedMode(f, z, amp, "not decaying (zeta <= 0): noise, a drift or a stationary tone"))
+            if -sigma[k] * duration < 1.0 and f * duration >= 2.0:
+                tones.append((k, DroppedMode(f, z, amp, "not decaying (zeta <= 0): noise or a stationary tone")))
+            else:
+                dropped.append(DroppedMode(f, z, amp, "not decaying (zeta <= 0): noise, a drift or a stationary "
+                                                      "tone"))
         elif f * duration < 2.0:
             dropped.append(DroppedMode(f, z, amp, "fewer than 2 cycles in the record: treated as trend"))
         elif z > MAX_ZETA:
@@ -106,6 +110,16 @@ def _screen(sigma, omega, amplitude, duration, band: BandPass | None):
                 nuisance.append(k)
             else:
                 dropped.append(DroppedMode(f, z, amp, "outside the band", category="out-of-band"))
+        else:
+            keep.append(k)
+    # a pole that keeps its amplitude over the record can be a stationary tone (mains hum): fitted beside the modes
+    # (left out, it biases them), then pruned as noise or kept as a nuisance tone (:mod:`.multi`); only beside a
+    # decaying candidate, so that a record without one is refused as before
+    for k, entry in tones:
+        if not keep:
+            dropped.append(entry)
+        elif band is not None and not band.contains(entry.frequency):
+            nuisance.append(k)
         else:
             keep.append(k)
     return keep, nuisance, dropped

@@ -35,7 +35,7 @@ from threadpoolctl import threadpool_limits
 from ..errors import InputError
 from ._fit import MAX_CANDIDATES, _Fit, _Options, refusal_reasons
 from .band import BandPass, band_hint, fit_samples
-from .multi import multi_mode, refit_from
+from .multi import TONE, TREND, multi_mode, refit_from
 from .onset import with_onset_uncertainty
 from .preprocess import locate
 from .readers import check_sample_interval, record_from_array
@@ -55,7 +55,7 @@ def identify(
     band: tuple[float, float] | None = None,
     modes: int | None = None,
     quantity: str | None = None,
-    detrend: str = "constant",
+    detrend: str = "auto",
     trim: bool = True,
     bootstrap: int = 40,
     seed: int = 0,
@@ -84,7 +84,8 @@ def identify(
     quantity : str, optional
         What raw samples measure: ``acceleration`` (default), ``velocity`` or ``displacement``.
     detrend : str
-        ``constant`` (offset), ``linear`` (offset and drift) or ``none``; see :func:`~.preprocess.prepare`.
+        ``auto`` (the offset, and a sensor's drift when the record drifts), ``constant`` (the offset alone),
+        ``linear`` (offset and drift) or ``none``; see :func:`~.preprocess.prepare`.
     trim : bool
         End the record where it reaches the noise floor (the peak and envelope estimators only).
     bootstrap : int
@@ -213,7 +214,7 @@ def _identify_record(record, request: _Request) -> IdentificationResult:
     # Model fits use every sample after the onset (noise-only samples cost time, not accuracy); the
     # peak- and envelope-based estimators need the record cut at the noise floor.
     cut = request.trim and method_used in SINGLE_MODE and method_used != "half-power"
-    located = locate(record, start=request.start)
+    located = locate(record, start=request.start, detrend=request.detrend)
     prepared = located.prepare(detrend=request.detrend, trim=cut)
     dt = prepared.dt
     assumptions = [
@@ -224,14 +225,18 @@ def _identify_record(record, request: _Request) -> IdentificationResult:
     ]
     warnings = list(prepared.warnings)
     band_filter = _band_filter(request.band, dt, prepared.segment.size, assumptions)
-    if method_used in SINGLE_MODE:
-        fit, window = _single_mode_fit(prepared, request.options(band_filter))
-    else:
-        fit, window = _multi_mode_fit(prepared, record, request.options(band_filter))
-    assumptions.extend(fit.assumptions)
-    warnings.extend(fit.warnings)
-    modes_found = list(fit.modes)
-    _check_decay(method_used, modes_found, record, band_filter, dt, warnings)
+    try:
+        if method_used in SINGLE_MODE:
+            fit, window = _single_mode_fit(prepared, request.options(band_filter))
+        else:
+            fit, window = _multi_mode_fit(prepared, record, request.options(band_filter))
+        assumptions.extend(fit.assumptions)
+        warnings.extend(fit.warnings)
+        modes_found = list(fit.modes)
+        _check_decay(method_used, modes_found, record, band_filter, dt, warnings)
+    except InputError as error:
+        raise _with_drift_hint(error, located) from None
+    warnings.extend(_tone_warnings(fit.dropped, prepared.scale))
     if method_used not in SINGLE_MODE and request.onset_uncertainty:
         modes_found = with_onset_uncertainty(modes_found, dt, lambda shift: _refit(located, request, shift, fit),
                                              assumptions, warnings)
@@ -239,6 +244,26 @@ def _identify_record(record, request: _Request) -> IdentificationResult:
         warnings.append("record shorter than 3 periods of the lowest mode: its estimate is poorly conditioned")
     return _result(record, prepared, method_used, replace(fit, modes=tuple(modes_found)), window, band_filter,
                    assumptions, warnings)
+
+
+def _with_drift_hint(error: InputError, located) -> InputError:
+    """``error``, with the warning about a drift kept in the record (``detrend="constant"``) when there is one: the
+    ramp left in is then the likely cause of the refusal."""
+    if located.drift is None or located.drift_removed:
+        return error
+    _, drift_warnings = located.drift_notes("constant")
+    return InputError(f"{error}; {drift_warnings[0]}", parameter=error.parameter)
+
+
+def _tone_warnings(dropped, scale: float) -> list[str]:
+    """A line for each stationary tone kept in the fit as a nuisance term (amplitudes times ``scale``, the record's
+    unit)."""
+    lines = [f"a stationary tone at {d.frequency:.6g} Hz (amplitude {d.amplitude * scale:.3g}, zeta "
+             f"{d.damping_ratio:.2g}: not distinguishable from zero) was fitted with the modes and left out of them "
+             f"(mains hum or a machine nearby?)" for d in dropped if d.category == TONE]
+    return lines + [f"a term at {d.frequency:.3g} Hz (fewer than 2 cycles in the fit, amplitude "
+                    f"{d.amplitude * scale:.3g}) was fitted as a trend and left out of the modes: if the record "
+                    f"drifts, detrend='linear' (--detrend linear) removes it" for d in dropped if d.category == TREND]
 
 
 def _band_filter(band, dt, size, assumptions):

@@ -7,8 +7,17 @@ fit (:mod:`.estimators.varpro`) whose model order a likelihood-ratio test choose
 when removing it raises the RSS by at least ``2 ln(M / P_FA)`` times the noise power at its frequency, and weak
 modes the pencil missed are added from peaks of the residual spectrum while they pass the same test (false-alarm
 probability ``P_FA`` = 1e-3 per record and stage). Modes outside the band are fitted as nuisance terms and not
-reported; so are modes below ``min_relative_energy`` of the strongest. Uncertainties are the CRLB at the fitted
-residual noise (:mod:`.crlb`), the noise converted to the white-noise level of the full band.
+reported; so are modes below ``min_relative_energy`` of the strongest.
+
+Stationary tones. A term that does not decay, or whose damping ratio is not distinguishable from zero (within 2
+of its standard deviations), and whose amplitude changes by less than a factor e over the fit (``|sigma| T < 1``)
+is a stationary tone (mains hum, a machine nearby), not a mode: it stays in the fit as a nuisance term (left out,
+the tone's energy would bias the modes beside it by many of their standard deviations), is listed in ``dropped``
+(category ``"stationary tone"``; ``"trend"`` with fewer than 2 cycles in the fit, a drift left in the record)
+and not reported; :func:`~.core.identify` says so in a warning.
+
+Uncertainties are the CRLB at the fitted residual noise (:mod:`.crlb`), the noise converted to the white-noise
+level of the full band.
 """
 
 from __future__ import annotations
@@ -29,6 +38,15 @@ from .geometric import Blocks, mode_columns
 from .model import basis
 from .order import SignificanceTest
 from .results import DroppedMode, IdentifiedMode
+
+TONE = "stationary tone"  # the category of the dropped entry of a tone kept in the fit
+TREND = "trend"  # ... of such a term with fewer than 2 cycles in the fit (a drift left in the record)
+
+
+def _tone_like(sigma, duration):
+    """Whether terms of decay rates ``sigma`` (1/s) change their amplitude by less than a factor e over
+    ``duration`` s: a stationary tone when they do not decay, kept in the fit rather than removed."""
+    return np.abs(np.asarray(sigma)) * duration < 1.0
 
 __all__ = ["multi_mode", "refit_from"]
 
@@ -211,7 +229,8 @@ def _residual_trial(y, dt, fit, test: SignificanceTest, duration):
     trial = varpro_fit(y, dt, np.append(fit.sigma, sigma0), np.append(fit.omega, omega0), offset=True)
     # every term, not only the new one: the joint fit can push an earlier mode past MAX_ZETA (a held plateau
     # fitted as a 4 Hz term with zeta 0.85 got through here)
-    if not (np.all(trial.sigma > 0) and np.all(modal_from_pole(trial.sigma, trial.omega)[1] <= MAX_ZETA)):
+    decaying = (trial.sigma > 0) | _tone_like(trial.sigma, duration)
+    if not (np.all(decaying) and np.all(modal_from_pole(trial.sigma, trial.omega)[1] <= MAX_ZETA)):
         return None
     rss_new = float(trial.residual @ trial.residual)
     if not test.passes(rss_old - rss_new, rss_new, dof, trial.omega[-1] / (2 * np.pi)):
@@ -330,7 +349,8 @@ def refit_from(data: FitSamples, options: _Options, start: _Fit, clamped: bool =
         raise InputError("no estimate at this onset: the record starts before the onset is moved as far as asked")
     fit = refine_fit(data.y, data.dt, sigma, omega, offset=True)
     zeta = modal_from_pole(fit.sigma, fit.omega)[1]
-    if not (np.all(fit.sigma > 0) and np.all(zeta <= MAX_ZETA) and np.all(np.isfinite(fit.residual[:1]))):
+    decaying = (fit.sigma > 0) | _tone_like(fit.sigma, data.y.size * data.dt)
+    if not (np.all(decaying) and np.all(zeta <= MAX_ZETA) and np.all(np.isfinite(fit.residual[:1]))):
         raise InputError("no estimate at this onset: a term stops decaying or becomes over-damped in the refit")
     terms = _Terms(fit.sigma, fit.omega, fit.a, fit.b, fit.offset, fit.residual, fit.iterations, is_nuisance)
     return _report(terms, data, options, [], "refit from the fit at the onset found", [])
@@ -423,7 +443,11 @@ def _pruned_fit(y, dt, sigma, omega, is_nuisance, n_modes, test, dropped, warnin
         if not fit.converged:
             warnings.append(f"nls: {fit.message}")
         sigma, omega = fit.sigma, fit.omega
-        bad = [k for k in range(len(sigma)) if sigma[k] <= 0 or modal_from_pole(sigma[k], omega[k])[1] > MAX_ZETA]
+        # a term that does not decay but keeps its amplitude over the record is a stationary tone: it stays (as a
+        # nuisance term, :func:`_tones_hidden`), since the modes beside it are biased when it is left out
+        tone = _tone_like(sigma, y.size * dt)
+        bad = [k for k in range(len(sigma))
+               if (sigma[k] <= 0 and not tone[k]) or modal_from_pole(sigma[k], omega[k])[1] > MAX_ZETA]
         # non-decaying modes go first; the test is only meaningful among physical ones
         failing = [] if (n_modes is not None or bad) else _prune_insignificant(y, dt, sigma, omega, test)
         remove = sorted(set(bad) | {k for k, _ in failing})
@@ -477,6 +501,7 @@ def _report(terms: _Terms, data: FitSamples, options: _Options, dropped, criteri
         dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
                                    "outside the band: fitted jointly as a nuisance mode, not reported",
                                    category="out-of-band fitted"))
+    is_nuisance = _tones_hidden(modes, is_nuisance, terms.sigma, y.size * data.dt, dropped)
     is_nuisance = _unphysical_hidden(modes, is_nuisance, dropped)
     reported = _above_energy_share(modes, is_nuisance, y.size * data.dt, options.min_relative_energy, dropped)
     n_modes = options.n_modes
@@ -486,6 +511,29 @@ def _report(terms: _Terms, data: FitSamples, options: _Options, dropped, criteri
     )
     return _Fit(tuple(reported), tuple(dropped), residual_std, noise_std, terms.offset, criterion, tuple(warnings),
                 {"iterations": terms.iterations}, terms=(terms.sigma, terms.omega, terms.is_nuisance))
+
+
+def _tones_hidden(modes, is_nuisance, sigma, duration, dropped):
+    """``is_nuisance`` with the stationary tones hidden too (module text: fitted, listed in ``dropped``, not
+    reported); refuse the record when nothing else is left to report."""
+    tone = _tone_like(sigma, duration) & np.array([not (m.damping_ratio > 2 * m.damping_ratio_std) for m in modes])
+    tone &= ~is_nuisance
+    if not np.any(tone):
+        return is_nuisance
+    if np.all(tone | is_nuisance):
+        listing = ", ".join(f"{modes[k].frequency:.5g} Hz zeta {modes[k].damping_ratio:.2g} +- "
+                            f"{modes[k].damping_ratio_std:.2g}" for k in np.nonzero(tone)[0][:4])
+        raise InputError(f"no decay: every term fitted is a stationary tone ({listing}): the damping is not "
+                         f"distinguishable from zero, the record is a stationary signal, not a free decay")
+    for k in np.nonzero(tone)[0]:
+        m = modes[k]
+        slow = m.frequency * duration < 2.0
+        what = "trend (fewer than 2 cycles in the fit)" if slow else "stationary tone"
+        dropped.append(DroppedMode(m.frequency, m.damping_ratio, m.amplitude,
+                                   f"{what}: zeta {m.damping_ratio:.2g} +- {m.damping_ratio_std:.2g} is not "
+                                   f"distinguishable from zero; fitted jointly as a nuisance term, not a mode",
+                                   category=TREND if slow else TONE))
+    return is_nuisance | tone
 
 
 def _unphysical_hidden(modes, is_nuisance, dropped):

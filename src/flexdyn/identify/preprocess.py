@@ -12,7 +12,18 @@ refits of :func:`~.core.identify`.
 
 Offset and trend. Estimated from the pre-trigger samples when there are at least 64, else from the last 20 %
 of the record (many cycles average a decaying oscillation out); ``detrend="linear"`` fits a line through both
-ends. The model fits keep a constant term as well, so a small residual offset does no harm.
+ends (through the last 20 % alone without 64 pre-trigger samples). The model fits keep a constant term as well,
+so a small residual offset does no harm.
+
+Drift. A sensor's thermal or charge drift is a line under the decay, and a constant offset leaves it in: the ramp
+then dominates the record, the onset search and the fit (a 0.01 Hz "mode" in place of a 50 Hz one). The record
+drifts when lines fitted through its last 20 % and through four other windows of its last 60 % (the 20 % before
+it, the 20 % before that, the last 40 %, the last 10 %) agree in slope within 25 % (a slow oscillation or a decay
+does not give one slope over windows of three lengths) and the last line changes by more than twice the samples'
+scatter about it over the record (:func:`find_drift`; no record of one mode of 1-30 Hz, zeta 0.001-0.05 over 2 s,
+nor 3000 of noise after a decay, passes). ``detrend="auto"`` (the default) then removes the last line from the
+whole record before the onset is sought (said in the assumptions), ``linear`` does too; ``constant`` keeps the
+offset alone and warns.
 
 End. The windowed RMS (windows of two periods of the dominant frequency, at least 32 samples) is compared with
 the noise floor (its 5th percentile); the useful record ends one window after the last window above twice the
@@ -35,10 +46,12 @@ from .readers import detect_clipping
 from .record import Record
 
 __all__ = [
+    "Drift",
     "ForceCheck",
     "Located",
     "Prepared",
     "check_force",
+    "find_drift",
     "find_end",
     "find_onset",
     "locate",
@@ -47,6 +60,9 @@ __all__ = [
 ]
 
 MIN_DECAY_SAMPLES = 32
+DETRENDS = ("auto", "constant", "linear", "none")
+DRIFT_SCATTERS = 2.0  # a drift over the record above this many times the scatter about the tail's line is removed
+DRIFT_SLOPE_AGREEMENT = 0.25  # relative slope difference of the last two fifths of a drifting record, at most
 
 
 @dataclass(frozen=True)
@@ -389,7 +405,86 @@ def signal_scale(x: np.ndarray) -> float:
     return float(np.ldexp(1.0, int(np.frexp(peak)[1]) - 1))
 
 
-def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_shift: int = 0,
+@dataclass(frozen=True)
+class Drift:
+    """A line under the whole record (a sensor's drift), found by :func:`find_drift`.
+
+    Parameters
+    ----------
+    slope : float
+        Drift rate, in units of the samples per s.
+    intercept : float
+        The line's value at the first sample, in units of the samples.
+    change : float
+        ``|slope|`` times the record's duration, in units of the samples.
+    scatter : float
+        Standard deviation of the last 20 % about the line, in units of the samples.
+    """
+
+    slope: float
+    intercept: float
+    change: float
+    scatter: float
+
+    def line(self, size: int, dt: float) -> np.ndarray:
+        """The line at ``size`` samples every ``dt`` s from the first."""
+        return self.intercept + self.slope * np.arange(size) * dt
+
+    def describe(self, scale: float = 1.0) -> str:
+        """The drift in words, in the record's unit (samples times ``scale``)."""
+        return (f"a line through its last 20 % changes by {self.change * scale:.3g} over the record ("
+                f"{self.slope * scale:.3g} per s, {self.change / max(self.scatter, 1e-300):.0f} times the "
+                f"scatter about it; four other windows of the last 60 % give the same slope)")
+
+
+def find_drift(x: np.ndarray, dt: float) -> Drift | None:
+    """The drift of a record, or ``None`` when it does not drift (see the module text).
+
+    Lines are fitted through the last 20 % of the record and through four other windows of its last 60 %; the
+    record drifts when their slopes agree within :data:`DRIFT_SLOPE_AGREEMENT` of the last one's and the last line
+    changes by more than :data:`DRIFT_SCATTERS` times the samples' scatter about it over the record.
+
+    Parameters
+    ----------
+    x : array_like
+        The record's samples.
+    dt : float
+        Sample interval, s.
+
+    Returns
+    -------
+    Drift or None
+        The last 20 %'s line, when the record drifts.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(4000) / 2000
+    >>> x = np.exp(-3 * t) * np.cos(2 * np.pi * 50 * t) + 2.0 * t + 0.01 * np.random.default_rng(0).normal(size=t.size)
+    >>> round(find_drift(x, 1 / 2000).slope, 2), find_drift(x - 2.0 * t, 1 / 2000)
+    (2.0, None)
+    """
+    x = np.asarray(x, dtype=float)
+    fifth = x.size // 5
+    if fifth < 64:
+        return None
+    t, n = np.arange(x.size) * dt, x.size
+    last = slice(n - fifth, n)
+    slope, intercept = np.polyfit(t[last], x[last], 1)
+    scatter = float(np.std(x[last] - (intercept + slope * t[last])))
+    change = abs(float(slope)) * n * dt
+    if change <= DRIFT_SCATTERS * scatter:
+        return None
+    # windows of three lengths: a slow oscillation whose period divides one length gives equal slopes in it
+    others = (slice(n - 2 * fifth, n - fifth), slice(n - 3 * fifth, n - 2 * fifth), slice(n - 2 * fifth, n),
+              slice(n - fifth // 2, n))
+    for window in others:
+        if abs(np.polyfit(t[window], x[window], 1)[0] - slope) > DRIFT_SLOPE_AGREEMENT * abs(slope):
+            return None
+    return Drift(float(slope), float(intercept), change, scatter)
+
+
+def prepare(record: Record, detrend: str = "auto", trim: bool = True, onset_shift: int = 0,
             start: float | None = None) -> Prepared:
     """Find the free decay in ``record`` and remove offset (and trend); raise for records with no usable decay.
 
@@ -398,8 +493,9 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_
     record : Record
         The record.
     detrend : str
-        ``constant`` (the offset), ``linear`` (offset and drift, when there are 64 pre-trigger samples) or
-        ``none``.
+        ``auto`` (the offset, and a drift when the record drifts: see the module text), ``constant`` (the offset
+        alone), ``linear`` (offset and drift, from the pre-trigger and the last 20 %, or the last 20 % alone
+        without 64 pre-trigger samples) or ``none``.
     trim : bool
         End the segment where the decay reaches the noise floor.
     onset_shift : int
@@ -426,7 +522,8 @@ def prepare(record: Record, detrend: str = "constant", trim: bool = True, onset_
     >>> round(prepared.time_origin, 3), prepared.assumptions[0]
     (0.052, "onset: after the response's jump where it first rises out of the pre-trigger noise (no force channel)")
     """
-    return locate(record, start=start).prepare(detrend=detrend, trim=trim, onset_shift=onset_shift)
+    return locate(record, start=start, detrend=detrend).prepare(detrend=detrend, trim=trim,
+                                                                onset_shift=onset_shift)
 
 
 @dataclass(frozen=True)
@@ -464,6 +561,10 @@ class Located:
     earliest : int
         The sample an onset shift stops at: 0, or the first sample off a pre-trigger at another level (the
         samples before it are not part of any decay).
+    drift : Drift or None
+        The record's drift (:func:`find_drift`), found unless ``detrend="none"``.
+    drift_removed : bool
+        Whether that line is out of :attr:`x` (``detrend`` ``auto`` or ``linear``).
     """
 
     record: Record
@@ -473,14 +574,17 @@ class Located:
     pre: np.ndarray
     stepped: bool = False
     earliest: int = 0
+    drift: Drift | None = None
+    drift_removed: bool = False
 
-    def prepare(self, detrend: str = "constant", trim: bool = True, onset_shift: int = 0) -> Prepared:
+    def prepare(self, detrend: str = "auto", trim: bool = True, onset_shift: int = 0) -> Prepared:
         """The free-decay segment from the onset found moved by ``onset_shift`` (see :func:`prepare`).
 
         Parameters
         ----------
         detrend : str
-            ``constant``, ``linear`` or ``none``.
+            ``auto``, ``constant``, ``linear`` or ``none`` (a drift :func:`locate` found is already out of
+            :attr:`x` when :attr:`drift_removed`; ``auto`` is then ``constant``).
         trim : bool
             End the segment where the decay reaches the noise floor.
         onset_shift : int
@@ -495,14 +599,17 @@ class Located:
         start = replace(self.start, onset=max(self.earliest, self.start.onset + int(onset_shift)))
         _refuse_short(record, x, start)
         tail = x[start.onset + int(0.8 * (x.size - start.onset)) :]
-        if detrend not in ("constant", "linear", "none"):
-            raise InputError(f"detrend={detrend!r}: must be constant, linear or none", parameter="detrend")
-        trend, trend_assumption = (_tail_trend(x, dt, tail, detrend) if self.stepped
-                                   else _trend(x, dt, self.pre, tail, detrend))
+        _check_detrend(detrend)
+        kind = "constant" if detrend == "auto" else detrend
+        trend, trend_assumption = (_tail_trend(x, dt, tail, kind) if self.stepped
+                                   else _trend(x, dt, self.pre, tail, kind))
         decay = (x - trend)[start.onset :]
         noise_rms = float(np.std(self.pre - trend[: self.pre.size])) if self.pre.size >= 64 else float("nan")
         end = _useful_end(record, decay, start.onset, trim, noise_rms, scale)
         onset = start.onset
+        drift_assumptions, drift_warnings = self.drift_notes(detrend)
+        if self.drift_removed:
+            trend = trend + self.drift.line(x.size, dt)
         return Prepared(
             segment=decay[: end.samples].copy(),
             dt=dt,
@@ -512,14 +619,40 @@ class Located:
             noise_rms=end.noise_rms * scale,
             time_origin=record.t0 + onset * dt,
             force=start.force,
-            warnings=start.warnings,
-            assumptions=(start.assumption, *trend_assumption, *end.assumptions),
+            warnings=(*start.warnings, *drift_warnings),
+            assumptions=(start.assumption, *drift_assumptions, *trend_assumption, *end.assumptions),
             scale=scale,
         )
 
+    def drift_notes(self, detrend: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """What is said about the drift :func:`locate` found: removed, or kept with ``constant``.
 
-def locate(record: Record, start: float | None = None) -> Located:
-    """Scale the record, find the onset of its free decay and its pre-trigger (see the module text).
+        Parameters
+        ----------
+        detrend : str
+            The ``detrend`` asked of :meth:`prepare`.
+
+        Returns
+        -------
+        (tuple of str, tuple of str)
+            The assumptions and the warnings (none without a drift).
+        """
+        if self.drift is None:
+            return (), ()
+        what = f"{self.record.name} drifts: {self.drift.describe(self.scale)}"
+        if self.drift_removed:
+            chosen = "detrend='auto' removes a drift; detrend='constant' keeps it" if detrend == "auto" else (
+                "detrend='linear'")
+            return (f"drift: {what}; that line is removed from the whole record before the onset is sought "
+                    f"({chosen})",), ()
+        if detrend == "constant":
+            return (), (f"{what}; with detrend='constant' (--detrend constant) the ramp stays in the decay and "
+                        f"biases the onset and the fit: use detrend='linear' or 'auto' (--detrend linear)",)
+        return (), ()
+
+
+def locate(record: Record, start: float | None = None, detrend: str = "auto") -> Located:
+    """Scale the record, remove a drift, find the onset of its free decay and its pre-trigger (module text).
 
     Parameters
     ----------
@@ -528,6 +661,9 @@ def locate(record: Record, start: float | None = None) -> Located:
     start : float, optional
         The onset given instead of found: the time of the release or impact in s from the record's first sample
         (not from ``record.t0``), rounded to the nearest sample.
+    detrend : str
+        ``auto`` or ``linear``: a drift (:func:`find_drift`) is removed from the record before the onset is
+        sought; ``constant``: it is kept (and :meth:`Located.prepare` warns); ``none``: not looked for.
 
     Returns
     -------
@@ -548,8 +684,14 @@ def locate(record: Record, start: float | None = None) -> Located:
     >>> locate(fd.identify.synthetic.paper_record("before", seed=0), start=0.1).start.onset
     500
     """
+    _check_detrend(detrend)
     scale = signal_scale(record.signal)
     x = np.asarray(record.signal, dtype=float) / scale
+    drift = None if detrend == "none" else find_drift(x, record.dt)
+    removed = drift is not None and detrend in ("auto", "linear")
+    if removed:
+        # before anything else: the ramp otherwise sets the median, the pre-trigger level and the dominant frequency
+        x = x - drift.line(x.size, record.dt)
     # |x - median| once: the onset search, the growth check and the pre-trigger all read it
     level = np.abs(x - np.median(x))
     pre_level = _pre_level(x) if record.force is None else None
@@ -564,7 +706,14 @@ def locate(record: Record, start: float | None = None) -> Located:
         pre = pre[: max(0, found.onset - 1)]
     elif pre_level is not None:
         earliest = min(found.onset, _rise(x, np.abs(x - pre_level.final), pre_level))
-    return Located(record, scale, x, found, pre, stepped=pre_level is not None, earliest=earliest)
+    return Located(record, scale, x, found, pre, stepped=pre_level is not None, earliest=earliest, drift=drift,
+                   drift_removed=removed)
+
+
+def _check_detrend(detrend) -> None:
+    if detrend not in DETRENDS:
+        raise InputError(f"detrend={detrend!r}: must be {', '.join(DETRENDS)} (on the command line: --detrend "
+                         f"{detrend})", parameter="detrend")
 
 
 def _given_start(record: Record, start) -> _Start:
@@ -660,12 +809,17 @@ def _pre_trigger(record: Record, x: np.ndarray, level: np.ndarray, force_check: 
 
 
 def _trend(x, dt, pre, tail, detrend) -> tuple[np.ndarray, tuple[str, ...]]:
-    """(trend at every sample, the assumption made): none, a line through the pre-trigger and the tail, or the
-    mean of the pre-trigger (of the tail when the pre-trigger has fewer than 64 samples)."""
+    """(trend at every sample, the assumption made): none, a line through the pre-trigger and the tail (the tail
+    alone when the pre-trigger has fewer than 64 samples), or the mean of the pre-trigger (of the tail when it has
+    fewer than 64 samples)."""
     if detrend == "none":
         return np.zeros_like(x), ()
-    if detrend == "linear" and pre.size >= 64:
+    if detrend == "linear":
         t = np.arange(x.size) * dt
+        if pre.size < 64:
+            slope, intercept = np.polyfit(t[x.size - tail.size :], tail, 1)
+            return intercept + slope * t, (f"trend: line through the last 20 % of the record (detrend='linear'; "
+                                           f"{pre.size} pre-trigger samples, fewer than the 64 it takes them from)",)
         points = np.concatenate([np.arange(pre.size), np.arange(x.size - tail.size, x.size)])
         slope, intercept = np.polyfit(t[points], x[points], 1)
         return intercept + slope * t, ("trend: line through the pre-trigger samples and the last 20 % of the record",)

@@ -165,7 +165,9 @@ class DroppedMode:
         Why it is not reported.
     category : str
         ``"out-of-band fitted"`` (outside the band, fitted jointly as a nuisance term), ``"out-of-band"``
-        (outside the band, not fitted: too weak or too damped to leak into it) or ``"other"``.
+        (outside the band, not fitted: too weak or too damped to leak into it), ``"stationary tone"`` (a term
+        that does not decay, fitted jointly as a nuisance term), ``"trend"`` (such a term with fewer than 2 cycles
+        in the fit) or ``"other"``.
     """
 
     frequency: float

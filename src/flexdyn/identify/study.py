@@ -180,6 +180,7 @@ def damping_study(
     band: tuple[float, float] | None = None,
     modes: int | None = None,
     start: float | None = None,
+    detrend: str = "auto",
     interval: str = "welch",
     progress: Callable[[str], None] | None = None,
 ) -> DampingStudy:
@@ -201,6 +202,8 @@ def damping_study(
     start : float, optional
         Onset of each record's free decay (the release or impact), s from its first sample (see
         :func:`~.core.identify`); default: found from the force channel or the response.
+    detrend : str
+        ``auto``, ``constant``, ``linear`` or ``none``, as for :func:`~.core.identify`.
     interval : str
         Interval of the before/after damping ratio ratio: ``welch`` (delta method, Welch-Satterthwaite) or
         ``bootstrap`` (records resampled).
@@ -234,7 +237,7 @@ def damping_study(
         raise InputError(f"interval={interval!r}: must be 'welch' or 'bootstrap'", parameter="interval")
     _refuse_duplicates(before, "")
     _refuse_duplicates(after, " (after)")
-    options = {"method": method, "band": band, "modes": modes, "start": start}
+    options = {"method": method, "band": band, "modes": modes, "start": start, "detrend": detrend}
     say = progress or (lambda stage: None)
 
     def identified(records, side):
