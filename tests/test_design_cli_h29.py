@@ -182,3 +182,19 @@ def test_tolerance_says_what_each_tol_was_read_as(capsys):
     assert "R: uniform on 4.7 mm ± 0.1 mm (std 0.05774 mm)" in out          # 0.1 / sqrt(3)
     assert "a ± outside uniform(...) is read as a normal std" in out
     assert "not computed (--sobol-samples 0)" in out and "sobol_samples=0" not in out
+
+
+def test_update_takes_the_modes_it_names_from_an_identification(tmp_path, capsys):
+    # three identified modes for a 1-DOF lever: the file's f1 alone is taken with FILE.json:f1
+    record = {"modes": [{"natural_frequency": f, "frequency_std": 0.05} for f in (82.0, 400.0, 900.0)]}
+    path = tmp_path / "damping.json"
+    path.write_text(json.dumps(record))
+    from flexdyn.cli.update import _measured
+
+    modes = _measured([str(path)])
+    assert [m.name for m in modes] == ["f1", "f2", "f3"]
+    assert [m.name for m in _measured([f"{path}:f1"])] == ["f1"]
+    with pytest.raises(InputError, match="the file holds f1, f2, f3"):
+        _measured([f"{path}:f7"])
+    assert main(["update", "single-hinge-lever", "--measured", str(path), "--vary", "t"]) == 2
+    assert "measure only f1" in capsys.readouterr().err.replace("\n", " ")

@@ -198,8 +198,10 @@ def frequencies(mech, n_modes: int, analysis: str = "prb", **options) -> np.ndar
     else:
         raise InputError(f"analysis={analysis!r}: use prb or fem", parameter="analysis")
     if f.size < n_modes:
+        have = ",".join(f"f{k + 1}" for k in range(f.size))
         raise InputError(f"measured=f{n_modes}: the {analysis.upper()} model of '{mech.name}' has only {f.size} "
-                         f"mode{'s' if f.size != 1 else ''}", parameter="measured")
+                         f"mode{'s' if f.size != 1 else ''}; measure only {have} (from an identification's JSON: "
+                         f"--measured FILE.json:{have})", parameter="measured")
     return f[:n_modes]
 
 
