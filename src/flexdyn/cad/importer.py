@@ -44,7 +44,8 @@ class DxfImport:
     text : str
         The commented TOML description (SI units).
     notes : tuple of str
-        How the unit, the fixed bodies and the port directions were decided.
+        How the unit, the fixed bodies and the port directions were decided; first, one starting ``warning: ``
+        when ``units`` overrode a different unit the drawing declares (:attr:`Drawing.unit_warning`).
     """
 
     mechanism: object
