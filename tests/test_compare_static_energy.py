@@ -99,6 +99,8 @@ def test_lever_bending_warns_with_the_consequence(lever):
     assert share == pytest.approx(beam, rel=0.05)
     assert overhang < share < 1.35 * overhang
     (line,) = [w for w in e["warnings"] if "the bodies hold" in w]
+    assert "the links bend, which the PRB's rigid links leave out" in line
+    assert sum(e["near_forces"].values()) < 0.1 * share  # the stack's and the tip's local fields: a small part
     k = {n: s["port_stiffness"]["input"] for n, s in study["sources"].items()}
     assert line.startswith(f"force at input: the bodies hold {100 * share:.2g} % of the strain energy (lever ")
     assert f"the PRB stiffness at input is {k['prb'] / k['fem']:.2g} x the FE's" in line
@@ -148,7 +150,13 @@ def test_point_force_of_the_stack_on_a_short_deep_lever():
     mech, study = _statics(_short_deep(LEVER))
     e = study["energy"]["input"]
     share = sum(e["bodies"].values())
-    assert 0.05 < share < 0.10 and any("the bodies hold" in w for w in e["warnings"])
+    assert 0.05 < share < 0.10
+    (line,) = [w for w in e["warnings"] if "the bodies hold" in w]
+    near = sum(e["near_forces"].values())     # within a quarter of the lever's 15 mm of the stack's node or the tip's
+    assert share - near < BODY_SHARE < share
+    assert f"{100 * near:.2g}" == "4.4"        # docs/report.md quotes it
+    assert "next to the point forces (input, stack): mostly the local field of forces the FE applies" in line
+    assert "the links bend" not in line
     k = {n: s["port_stiffness"]["input"] for n, s in study["sources"].items()}
     assert k["prb_compliance"] / k["fem"] == pytest.approx(1 / (1 - share), rel=0.06)  # the bodies' compliance
     model = fd.fem.build(mech, fd.fem.mesh(mech, **MESH))

@@ -30,7 +30,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..fem.energy import BENDING_SHARE, ModeEnergy, modal_energies, port_energies
+from ..fem.energy import (
+    BENDING_SHARE,
+    NEAR_FORCE,
+    ModeEnergy,
+    energy_near,
+    modal_energies,
+    mode_energy,
+    port_deflections,
+)
 
 __all__ = ["BODY_SHARE", "ENERGY_THRESHOLDS", "HINGE_SHARE", "energy_study", "energy_warnings", "pair_warnings",
            "prb_mode_energy", "row_energy", "static_energy_study", "static_energy_warnings", "with_energy"]
@@ -117,7 +125,8 @@ def _stiffness_ratios(port: str, sources: dict) -> str:
             + "".join(f" ({label} {q:.2g} x)" for label, q in rest))
 
 
-def static_energy_warnings(energy: ModeEnergy, port: str, sources: dict, pin: bool = True) -> list[str]:
+def static_energy_warnings(energy: ModeEnergy, port: str, sources: dict, pin: bool = True,
+                           near_forces: dict | None = None, forces: tuple = ()) -> list[str]:
     """The sentences the module's two rules give for the FE deflection under a force at ``port``.
 
     The bodies holding more than :data:`BODY_SHARE` of its strain energy (the links bend, which the PRB's rigid
@@ -136,6 +145,12 @@ def static_energy_warnings(energy: ModeEnergy, port: str, sources: dict, pin: bo
         ``prb_compliance``, each with its ``port_stiffness``, N/m).
     pin : bool
         The pin PRB model is compared: the hinge rule applies (as :func:`energy_warnings`).
+    near_forces : dict of str to float, optional
+        By body, the share of the strain energy next to the concentrated forces (:func:`flexdyn.fem.energy.
+        energy_near`): the sentence gives it, and when the rest of the bodies' share is within
+        :data:`BODY_SHARE` it names the point forces' local field as the cause instead of the links' bending.
+    forces : tuple of str
+        What the concentrated forces are, for the sentence (the port, the actuators).
 
     Returns
     -------
@@ -154,9 +169,13 @@ links leave out: the PRB stiffness at input is 4.3 x the FE's (PRB compliance 1.
     """
     label = f"force at {port}"
     lines = []
-    if sum(energy.bodies.values()) > BODY_SHARE:
-        lines.append(f"{_bodies_hold(energy, label)}: the links bend, which the PRB's rigid links leave out: "
-                     + _stiffness_ratios(port, sources))
+    bodies, near = sum(energy.bodies.values()), sum((near_forces or {}).values())
+    if bodies > BODY_SHARE:
+        where = f", {_percent(near)} of it next to the point forces ({', '.join(forces)})" if near >= 0.005 else ""
+        cause = "the links bend, which the PRB's rigid links leave out" if bodies - near > BODY_SHARE else \
+            ("mostly the local field of forces the FE applies on one node (it grows as the mesh is refined), not "
+             "the links' bending")
+        lines.append(f"{_bodies_hold(energy, label)}{where}: {cause}: " + _stiffness_ratios(port, sources))
     return lines + _hinge_warnings(energy, label, pin)
 
 
@@ -183,17 +202,24 @@ def static_energy_study(fe_model, sources: dict, force: float = 1.0, pin: bool =
     dict
         ``{port: {"hinges", "bodies", "springs" (shares of the strain energy, sum 1), "hinge_kinds" (each
         hinge's split into bending, axial, shear, other), "strain_energy" (J, the work F u / 2), "warnings":
-        [str], "body_threshold", "bending_threshold"}}``; empty without the FE statics.
+        [str], "near_forces" ({body: share of the strain energy next to the port's node or an actuator
+        spring's, :func:`flexdyn.fem.energy.energy_near`}), "body_threshold", "bending_threshold",
+        "near_force_fraction"}}``; empty without the FE statics.
     """
     ports = list(sources.get("fem", {}).get("port_stiffness", {}))
     if not ports:
         return {}
-    out = {}
-    for port, e in port_energies(fe_model, ports, force).items():
+    mech, out = fe_model.mesh.mechanism, {}
+    springs = {name: fe_model.mesh.nodes[node] for name, (node, _, _) in fe_model.springs.items()}
+    for port, u in port_deflections(fe_model, ports, force).items():
+        e = mode_energy(fe_model, u)
+        at = next(p.at for p in mech.ports if p.name == port)
+        near = energy_near(fe_model, u, [np.asarray(at, dtype=float)[: fe_model.dim], *springs.values()])
         shares = {key: value for key, value in e.to_dict().items()
                   if key in ("hinges", "bodies", "springs", "hinge_kinds", "strain_energy")}
-        out[port] = {**shares, "warnings": static_energy_warnings(e, port, sources, pin),
-                     "body_threshold": BODY_SHARE, "bending_threshold": BENDING_SHARE}
+        warnings = static_energy_warnings(e, port, sources, pin, near, (port, *springs))
+        out[port] = {**shares, "near_forces": near, "warnings": warnings, "body_threshold": BODY_SHARE,
+                     "bending_threshold": BENDING_SHARE, "near_force_fraction": NEAR_FORCE}
     return out
 
 

@@ -38,8 +38,14 @@ from .assembly import FEModel, _skfem_mesh, elastic_constants
 from .geometry import hinge_zone, local_coordinates
 from .modal import factorize
 
-__all__ = ["BENDING_SHARE", "ModeEnergy", "element_energies", "element_fields", "hinge_energy_kinds",
-           "modal_energies", "mode_energy", "port_energies", "stress_tensor"]
+__all__ = ["BENDING_SHARE", "NEAR_FORCE", "ModeEnergy", "element_energies", "element_fields", "energy_near",
+           "hinge_energy_kinds", "modal_energies", "mode_energy", "port_deflections", "port_energies",
+           "stress_tensor"]
+
+#: "Next to a point force": within this fraction of the body's smaller extent (the smaller side of its bounding
+#: box) of the node a port's force or an actuator spring acts on, where the FE's concentrated force has a local
+#: field of its own (its energy grows as the mesh is refined), not the body's bending.
+NEAR_FORCE = 0.25
 
 #: A hinge whose strain energy is less than this share bending is "mostly axial/shear": the revolute PRB
 #: hinge (pure rotation, rigid along and across the neck) does not describe it.
@@ -381,13 +387,80 @@ def port_energies(model: FEModel, ports: list[str] | None = None, force: float =
     >>> e.hinges["H1"] > 0.9, round(2 * e.strain_energy * 4327, 2)      # the work F u / 2, F = 1 N, k 4327 N/m
     (True, 1.0)
     """
+    return {name: mode_energy(model, u) for name, u in port_deflections(model, ports, force, solver).items()}
+
+
+def port_deflections(model: FEModel, ports: list[str] | None = None, force: float = 1.0, solver: str = "auto"
+                     ) -> dict[str, np.ndarray]:
+    """Free-DOF deflections under ``force`` at each port (every other port free), one factorisation for all.
+
+    Parameters
+    ----------
+    model : FEModel
+        The assembled model (:func:`flexdyn.fem.build`), its mesh carrying the mechanism with its ports.
+    ports : list of str, optional
+        The ports to load (default: every port of the mechanism).
+    force : float
+        The force at each port along its direction, N.
+    solver : {"auto", "cholmod", "pardiso", "superlu"}
+        Sparse direct solver (:func:`flexdyn.fem.modal.factorize`).
+
+    Returns
+    -------
+    dict of str to ndarray
+        By port, the free-DOF displacements, m (the columns of :func:`flexdyn.fem.static`'s load cases).
+    """
     mech = model.mesh.mechanism
     names = [p.name for p in mech.ports] if mech is not None and ports is None else list(ports or [])
     if not names:
         return {}
     solve_k = factorize(model.K_free, solver)
-    return {name: mode_energy(model, solve_k(force * model.port_vector(name, parameter="ports")))
-            for name in names}
+    return {name: solve_k(force * model.port_vector(name, parameter="ports")) for name in names}
+
+
+def energy_near(model: FEModel, u_free: np.ndarray, points, fraction: float = NEAR_FORCE) -> dict[str, float]:
+    """Share of the strain energy of ``u_free`` in each moving body's elements next to ``points``.
+
+    An element is next to a point when its centroid lies within ``fraction`` of the body's smaller extent (the
+    smaller side of the bounding box of its mesh region) of it: where a force the FE applies on one node has a
+    local field of its own.
+
+    Parameters
+    ----------
+    model : FEModel
+        The assembled model (:func:`flexdyn.fem.build`).
+    u_free : ndarray, shape (ndof,)
+        Free-DOF displacements, m.
+    points : array_like, shape (k, dim)
+        Where the concentrated forces act, m.
+    fraction : float
+        The radius as a fraction of each body's smaller extent (1).
+
+    Returns
+    -------
+    dict of str to float
+        By moving body, the share of the total strain energy (elements and actuator springs, as
+        :func:`mode_energy`) in its elements next to a point; a body with none is left out.
+    """
+    u = model.expand(np.asarray(u_free, dtype=float))
+    strain, _ = element_energies(model, u)
+    springs, _ = _lumped_energies(model, u)
+    total = float(strain.sum()) + sum(springs.values())
+    mesh = model.mesh
+    points = np.asarray(points, dtype=float).reshape(-1, mesh.dim)
+    fixed = {b.name for b in mesh.mechanism.bodies if b.fixed} if mesh.mechanism is not None else set()
+    out = {}
+    for r, name in enumerate(mesh.region_names):
+        kind, label = name.split(":", 1)
+        if kind != "body" or label in fixed or not total > 0 or points.size == 0:
+            continue
+        cells = np.flatnonzero(mesh.region == r)
+        radius = fraction * float(np.ptp(mesh.nodes[mesh.cells[cells]].reshape(-1, mesh.dim), axis=0).min())
+        centres = mesh.nodes[mesh.cells[cells]].mean(axis=1)
+        near = np.min(np.linalg.norm(centres[:, None, :] - points[None, :, :], axis=2), axis=1) < radius
+        if near.any():
+            out[label] = float(strain[cells[near]].sum()) / total
+    return out
 
 
 def hinge_energy_kinds(model: FEModel, u_nodal: np.ndarray, strain: np.ndarray | None = None

@@ -429,15 +429,20 @@ def static_energy_table(section, energy: dict) -> None:
         kinds = "; ".join(f"{h}: bending {_percent(k['bending'])}, axial {_percent(k['axial'])}, shear "
                           f"{_percent(k['shear'])}" for h, k in e["hinge_kinds"].items()
                           if e["hinges"].get(h, 0) >= 0.01)
+        near = e.get("near_forces") or {}
         rows.append([port, _shares_text(e["hinges"]), kinds or "-", _shares_text(e["bodies"]) if e["bodies"] else "-",
+                     _percent(sum(near.values())) if near else "-",
                      _shares_text(e["springs"]) if e["springs"] else "-", e["strain_energy"]])
     threshold = next(iter(energy.values()))["body_threshold"]
-    section.table(["force at", "FE strain: hinges", "FE hinge deformation", "FE strain: bodies", "FE strain: springs",
-                   "work F u / 2 (J)"], rows,
+    section.table(["force at", "FE strain: hinges", "FE hinge deformation", "FE strain: bodies",
+                   "bodies next to point forces", "FE strain: springs", "work F u / 2 (J)"], rows,
                   caption="Where the FE strain energy of each port's load case is (plane stress)",
                   notes=["shares below 0.5 % are not listed; strain shares (hinges, bodies, springs) sum to 1",
                          f"the PRB model's links are rigid: when the bodies hold more than {100 * threshold:g} % of "
-                         "the strain energy, their bending adds compliance the PRB stiffness leaves out"])
+                         "the strain energy, their bending adds compliance the PRB stiffness leaves out",
+                         "next to point forces: within a quarter of the body's smaller extent of the node the port's "
+                         "force or an actuator spring acts on, where the FE's concentrated force has a local field "
+                         "of its own (flexdyn.fem.energy.energy_near)"])
     warnings = [w for e in energy.values() for w in e["warnings"]]
     section.items(warnings or ["no load case breaks the PRB premises by these rules"],
                   "What the shares say about the statics")
