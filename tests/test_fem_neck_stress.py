@@ -181,3 +181,23 @@ def test_the_point_mass_inertia_matches_calculix_on_the_same_mesh(tmp_path):
     assert check["max_relative_difference"] < 1e-3
     without = fd.mechanism.loads(STIFF_LEVER.replace("{inertia}", "0"), source="J0.toml")
     assert ours[0] < 0.5 * fd.fem.modal(fd.fem.build(without, model.mesh), n_modes=1).frequencies[0]  # J acts
+
+
+def test_a_neck_thinnest_at_its_end_gets_its_section_forces_and_its_corner_flagged():
+    # a tapered custom contour (0.6 mm at the ground's end face, 0.4 mm at the arm's): the section forces were
+    # averaged over a slice symmetric about the thinnest section inside the neck, empty here, and divided by its
+    # length, 0 (a ZeroDivisionError tests/test_fuzz.py found). Averaged over the whole neck they are the tip
+    # force's: V = 1 N and M_c = 1 N x 30 mm at the neck's centre, the forces peak_stress takes, measured to 1e-8
+    # at 2 across (the FE's section integrals over whole cuts are in equilibrium); the closed form is the PRB's
+    # (the same formula on the same forces). The contour meets the arm, 5 mm tall, at a sharp re-entrant corner
+    # at its thin end, where the FE peak is singular (257 / 332 / 413 MPa at 2 / 4 / 8 across): flagged, and the
+    # hinge's stress is the closed form.
+    profile = '{ type = "custom", l = "4 mm", h = [["-2 mm", "0.6 mm"], ["2 mm", "0.4 mm"]] }'
+    mech = fd.mechanism.loads(LEVER.format(profile=profile, half=2.0).split("[[actuator]]")[0], source="taper.toml")
+    st = fd.fem.static(fd.fem.build(mech, fd.fem.mesh(mech, elements_across_neck=2)), input_port="tip")
+    neck = st.details["neck"]["flexure"]
+    assert neck["shear"] == pytest.approx(1.0, rel=1e-6) and neck["moment"] == pytest.approx(0.030, rel=1e-6)
+    pin = fd.prb.static(fd.prb.build(mech), input_port="tip")
+    assert neck["closed_form"] == pytest.approx(pin.hinge_stresses["flexure"], rel=1e-6)
+    assert neck["singular"] and neck["von_mises"] > neck["closed_form"]
+    assert st.hinge_stresses["flexure"] == neck["closed_form"]

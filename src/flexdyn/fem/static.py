@@ -125,7 +125,7 @@ def static(model: FEModel, input_port: str | None = None, force: float = 1.0, sa
         there grows with every refinement of the mesh (it is kept in ``details["neck"]``, flagged
         ``singular``), so such a hinge's stress, and the stroke, is the closed form from its FE section
         forces, the nominal stress at the root, which converges. ``details["neck"]`` holds, per hinge, the FE section
-        forces at the thinnest section (``moment`` N m, ``axial`` and ``shear`` N), the closed-form peak stress
+        forces at the neck's centre (``moment`` N m, ``axial`` and ``shear`` N), the closed-form peak stress
         from them (``closed_form``, Pa: the largest |N| / (b h) + 6 |M_c + V x| / (b h^2) along the neck, K_t on
         the bending at the thinnest section, :func:`flexdyn.hinges.strength.peak_stress`),
         K_t, and where the FE peak is (``at``, m).
@@ -230,7 +230,7 @@ def _assumptions(model: FEModel, input_port: str, force: float, safety_factor: f
                    f"hinge stress: the largest von Mises stress in the hinge zone under {force:g} N at "
                    f"{input_port}, at the elements' nodes (extrapolated from each element's quadrature points with its "
                    "own shape functions, least squares, no averaging between elements); closed form beside it "
-                   "from the FE section forces at the thinnest section")
+                   "from the FE section forces at the neck's centre")
     singular = [f"'{h}'" for h, v in neck.items() if v["singular"]]
     if singular:
         assumptions += (f"hinge{'s' if len(singular) > 1 else ''} {', '.join(singular)}: a leaf meets its bodies "
@@ -293,12 +293,13 @@ def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, An
     its zone tangentially, leaving an element with a zero angle at the tangent point, where the displacement
     gradient evaluated at the node itself gave 27 MPa at 4 elements across the neck of a lever whose neck peak is
     12 MPa (bench/fem_neck_stress.py);
-    the section forces are the averages over the slice of the neck symmetric about the thinnest section, the
-    whole neck for a symmetric notch (N and V are constant along an unloaded neck and M linear, so the average is
-    the value at the centre; the slice's length is the sum of its quadrature points' dA / h(x), the length they
-    cover: a slice one neck thickness long, used before, caught parts of elements and gave mirror-image leaves
-    of an XY stage moments 4 % apart at 4 elements across their neck, 0.01 % now).
-    ``singular``: the peak is at a sharp re-entrant corner, where a leaf meets a body taller than it is thick;
+    the section forces are the averages over the whole neck (N and V are constant along an unloaded neck and M
+    linear, so the average is the value at the centre, x = 0, also for a neck thinnest elsewhere; the length is
+    the sum of its quadrature points' dA / h(x), the length they cover: a slice one neck thickness long, used
+    before, caught parts of elements and gave mirror-image leaves of an XY stage moments 4 % apart at 4
+    elements across their neck, 0.01 % now).
+    ``singular``: the peak is at a sharp re-entrant corner, where a leaf (or a contour that meets its end face at
+    an angle: parabolic, hyperbolic, custom) meets a body taller than its end face;
     the elastic stress there is singular and the FE peak grows without bound as the mesh is refined (a leaf
     parallelogram, l 4 mm, t 0.5 mm: 48, 60, 81, 102 MPa at 2, 4, 8, 16 elements across the neck, while the
     closed form stays at 38-39 MPa). ``stress`` is the hinge's stress for the stroke: ``closed_form`` where
@@ -337,11 +338,17 @@ def neck_stresses(model: FEModel, u_nodal: np.ndarray) -> dict[str, dict[str, An
     return out
 
 
+#: Contours whose ends run into the end faces tangentially (the notch's edge is vertical there): no corner.
+_TANGENT_ENDS = frozenset({"circular", "elliptical", "corner-filleted"})
+
+
 def _at_a_sharp_corner(mech, hinge, zone, where) -> bool:
-    """Whether the FE peak ``where`` (m) is at a sharp re-entrant corner of a leaf: within half its thickness of
-    an end-face corner beyond which the body it joins is taller than the leaf (the other contours run into the
-    bodies' faces at convex corners, and a corner next to a clamp is left out of the peak already)."""
-    if hinge.profile is None or hinge.profile.type != "leaf":
+    """Whether the FE peak ``where`` (m) is at a sharp re-entrant corner: within half the neck thickness of an
+    end-face corner where the contour meets the end face at an angle (a leaf, a parabolic, hyperbolic or custom
+    contour) and beyond which the body it joins is taller than the end face (the circular, elliptical and
+    corner-filleted contours run into the faces tangentially, and a corner next to a clamp is left out of the
+    peak already)."""
+    if hinge.profile is None or hinge.profile.type in _TANGENT_ENDS:
         return False
     import shapely  # loaded with every description (flexdyn.mechanism.geometry)
 
@@ -350,9 +357,9 @@ def _at_a_sharp_corner(mech, hinge, zone, where) -> bool:
         outline = mech.body(name).outline
         if outline is None:
             continue
-        body = shapely.Polygon(outline)
+        body, face = shapely.Polygon(outline), float(zone.thickness(end * half)) / 2
         for side in (-1.0, 1.0):
-            corner, beyond = zone.to_global([[end * half, side * t / 2], [end * (half + t / 4), side * 0.75 * t]])
+            corner, beyond = zone.to_global([[end * half, side * face], [end * (half + t / 4), side * (face + t / 4)]])
             if body.contains(shapely.Point(beyond)) and np.linalg.norm(np.asarray(where)[:2] - corner) < t / 2:
                 return True
     return False
@@ -405,13 +412,14 @@ def _linear_extrapolation(fmesh: FEMesh, intorder: int) -> np.ndarray:
 
 
 def _section_forces(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, zone) -> tuple[float, float, float]:
-    """Bending moment (N m) at the thinnest section, axial and shear force (N): averages over the slice of the
-    neck symmetric about that section (see :func:`neck_stresses`)."""
+    """Bending moment at the neck's centre x = 0 (N m), axial and shear force (N): averages over the whole neck
+    (see :func:`neck_stresses`), every cut |x| < l/2 crossing the whole ligament and the neck alone. N and V are
+    constant along an unloaded neck and M linear, so they are its N, V and M_c, the forces
+    :func:`~flexdyn.hinges.strength.peak_stress` takes (also when the neck is thinnest elsewhere than its centre:
+    a tapered custom contour)."""
     scale = model.thickness if model.dim == 2 else 1.0
     depth = 1.0 if model.dim == 2 else model.thickness  # 3D: dx is a volume, b thick
-    thinnest = zone.x[zone.h <= zone.t_min * (1 + 1e-9)]
-    centre = float(thinnest.min() + thinnest.max()) / 2  # a flat neck (leaf): its middle, not its first abscissa
-    half = zone.length / 2 - abs(centre)  # every cut |x| < l/2 crosses the whole ligament, and the neck alone
+    centre, half = 0.0, zone.length / 2
     c, s = np.cos(zone.axis), np.sin(zone.axis)
     R = np.array([[c, s], [-s, c]])
     moment = axial = shear = length = 0.0
@@ -425,6 +433,8 @@ def _section_forces(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, z
         moment -= scale * float(np.sum(area * sxx * yl))
         shear += scale * float(np.sum(area * txy))
         length += float(np.sum(area / zone.thickness(xl))) / depth  # the slice's length, as its points cover it
+    if length <= 0.0:  # no quadrature point in the neck: no section forces to tell
+        return np.nan, np.nan, np.nan
     return moment / length, axial / length, shear / length
 
 
