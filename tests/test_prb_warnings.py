@@ -51,9 +51,11 @@ def test_a_stubby_neck_is_warned_with_the_fe_fit(R, t, warned):
         assert f"{used / fe - 1:+.0%}" in found[0] and f"'{hinge.name}'" in found[0]
 
 
-@pytest.mark.parametrize("name", ["single-hinge-lever", "lever-1-3", "bridge-amplifier", "paper-lumped"])
+@pytest.mark.parametrize("name", ["single-hinge-lever", "lever-1-3", "paper-lumped"])
 def test_shipped_examples_within_five_percent_are_not_warned(name):
-    # their hinges are within 5 % of the FE fit (t/R 0.13 and below) and no actuator dominates
+    # their hinges are within 5 % of the FE fit (t/R 0.13 and below) and no actuator dominates. (The bridge
+    # amplifier was here while only the first mode was checked; its working mode and output stiffness are 32 % and
+    # 58 % off as pins, and it is warned: test_an_amplifiers_working_mode_and_output_stiffness_are_warned.)
     assert prb.analyze(load_example(name)).warnings == ()
 
 
