@@ -429,9 +429,9 @@ def static_energy_table(section, energy: dict) -> None:
         kinds = "; ".join(f"{h}: bending {_percent(k['bending'])}, axial {_percent(k['axial'])}, shear "
                           f"{_percent(k['shear'])}" for h, k in e["hinge_kinds"].items()
                           if e["hinges"].get(h, 0) >= 0.01)
-        near = e.get("near_forces") or {}
+        near = sum((e.get("near_forces") or {}).values())
         rows.append([port, _shares_text(e["hinges"]), kinds or "-", _shares_text(e["bodies"]) if e["bodies"] else "-",
-                     _percent(sum(near.values())) if near else "-",
+                     _percent(near) if near >= 0.005 else "-",
                      _shares_text(e["springs"]) if e["springs"] else "-", e["strain_energy"]])
     threshold = next(iter(energy.values()))["body_threshold"]
     section.table(["force at", "FE strain: hinges", "FE hinge deformation", "FE strain: bodies",
