@@ -55,10 +55,7 @@ def input_port(mechanism, ports) -> str:
     >>> sorted(model.ports), input_port(model.mechanism, model.ports)    # the left piezo stack's port
     (['output', 'push-left', 'push-right'], 'push-left')
     """
-    for actuator in mechanism.actuators:
-        if actuator.port in ports:
-            return actuator.port
-    return "input" if "input" in ports else next(iter(ports))
+    return mechanism.input_port(ports)
 
 
 def _source(result) -> dict:

@@ -7,9 +7,9 @@ the allowable stress ``yield strength / safety_factor``; ``K_eq`` and ``J_eq`` f
 PRB model (:func:`flexdyn.prb.equivalent`). Only what the names ask for is computed: frequencies alone need no
 statics.
 
-The input port is ``input_port`` when given, else the port named "input", else the first port (as the statics
-choose it); the output port of ``amplification`` is ``output_port``, else the port named "output", else the one
-other port of the input's kind.
+The input port is ``input_port`` when given, else an actuator's port, else the port named "input", else the first
+port (:meth:`~flexdyn.mechanism.Mechanism.input_port`, as the statics choose it); the output port of
+``amplification`` is ``output_port``, else the port named "output", else the one other port of the input's kind.
 
 Examples
 --------
@@ -272,7 +272,7 @@ def _input_port(mech, input_port: str | None) -> str:
         raise InputError(f"mechanism '{mech.name}': no ports, so no statics (amplification, stroke, max_stress)",
                          parameter="outputs")
     if input_port is None:
-        return "input" if "input" in ports else ports[0]
+        return mech.input_port(ports)
     return lookup({p: p for p in ports}, input_port, "port", parameter="input_port")
 
 

@@ -104,8 +104,8 @@ def static(model: FEModel, input_port: str | None = None, force: float = 1.0, sa
     model : FEModel
         The assembled model (:func:`flexdyn.fem.build`).
     input_port : str, optional
-        Port of the load case (default: the port named "input", else the first port, as
-        :func:`flexdyn.prb.static`).
+        Port of the load case (default: an actuator's port, else the port named "input", else the first port,
+        as :func:`flexdyn.prb.static`).
     force : float
         Force at each port along its direction, N (linear: the stiffness does not depend on it).
     safety_factor : float
@@ -156,7 +156,7 @@ def static(model: FEModel, input_port: str | None = None, force: float = 1.0, sa
     check_safety_factor(safety_factor)
     gs = {p.name: model.port_vector(p.name) for p in mech.ports}
     if input_port is None:
-        input_port = "input" if "input" in gs else next(iter(gs))
+        input_port = mech.input_port(gs)
     lookup(gs, input_port, "port", parameter="input_port")
     cases = _PortCases.solve(model, gs, force, solver)
     u0 = model.expand(cases.column(input_port))

@@ -332,6 +332,32 @@ class Mechanism:
         """The port called ``name`` (an InputError naming the ports, and the closest, otherwise)."""
         return _by_name(self.ports, name, "port")
 
+    def input_port(self, ports=None) -> str | None:
+        """The port a load case loads when none is named: an actuator's port, else the port named "input", else
+        the first port; the one rule of ``flexdyn analyze``, ``compare``, ``report`` and the design loop.
+
+        Parameters
+        ----------
+        ports : iterable of str, optional
+            The ports to choose from (a model's, in its order); default this description's.
+
+        Returns
+        -------
+        str or None
+            The port's name; None without ports.
+
+        Examples
+        --------
+        >>> import flexdyn as fd
+        >>> fd.load_example("lever-1-3").input_port(), fd.load_example("bridge-amplifier").input_port()
+        ('input', 'push-left')
+        """
+        names = [p.name for p in self.ports] if ports is None else list(ports)
+        for actuator in self.actuators:
+            if actuator.port in names:
+                return actuator.port
+        return "input" if "input" in names else (names[0] if names else None)
+
     @property
     def moving_bodies(self) -> tuple[Body, ...]:
         """The bodies that are not fixed."""

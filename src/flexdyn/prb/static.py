@@ -46,7 +46,7 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
     model : LinearModel
         The PRB model (:func:`flexdyn.prb.build`).
     input_port : str, optional
-        Port of the load case (default: the port named "input", else the first port).
+        Port of the load case (default: an actuator's port, else the port named "input", else the first port).
     force : float
         Load at the input port along its direction, N (N m on a rotational channel).
     safety_factor : float
@@ -109,13 +109,14 @@ def static(model, input_port: str | None = None, force: float = 1.0, safety_fact
 
 
 def _input_port(model, input_port: str | None) -> str:
-    """The port of the load case: as given (checked), else "input", else the first port."""
+    """The port of the load case: as given (checked), else the description's rule (:meth:`Mechanism.input_port`:
+    an actuator's port, else "input", else the first port)."""
     ports = list(model.ports)
     if not ports:
         raise InputError(f"mechanism '{model.mechanism.name}': no ports, so no port stiffness or amplification",
                          parameter="model")
     if input_port is None:
-        input_port = "input" if "input" in model.ports else ports[0]
+        input_port = model.mechanism.input_port(ports)
     model.port(input_port, parameter="input_port")
     return input_port
 
