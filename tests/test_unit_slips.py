@@ -261,3 +261,17 @@ def test_message_coordinates_drop_the_round_off_of_a_rotation():
         loads(_with("at = [0, 0]\nprofile", 'at = [0, 0]\naxis = "90 deg"\nprofile'), source="m.toml")
     said = str(error.value)
     assert "(centre [0, -5] mm, 0.5 mm long, across the axis)" in said and "e-1" not in said, said
+
+
+def test_a_bare_length_parameter_override_that_fails_a_check_says_how_it_was_read():
+    # flexdyn analyze lever.toml --set t=0.6 (a new user's leaf lever, t = "0.5 mm" in [parameters]): the leaf's
+    # end faces no longer met the bodies, and nothing said that 0.6 was read as 0.6 m
+    from flexdyn.mechanism import loads
+
+    text = LEVER.replace('[plate]', '[parameters]\nt = "0.5 mm"\n\n[plate]', 1).replace(
+        'l = "10 mm", t = "0.5 mm"', 'l = "10 mm", t = "t"')
+    with pytest.raises(InputError) as error:
+        loads(text, source="m.toml", overrides={"t": 0.6}, override_option="--set")
+    assert ("m.toml: note: --set t=0.6 is 0.6 m: a bare number given as an override is SI (metres for the length "
+            "t, whose default is '0.5 mm'); for 0.6 mm write '0.6 mm'") in str(error.value)
+    assert loads(text, source="m.toml", overrides={"t": "0.6 mm"}).hinges[0].profile.t == pytest.approx(6e-4)

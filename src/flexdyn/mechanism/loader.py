@@ -74,6 +74,7 @@ from .model import (
     Port,
     Sensor,
 )
+from .parameters import LENGTH
 
 __all__ = ["FE_HINGE_MODELS", "HINGE_MODELS", "MechanismError", "from_dict", "load", "load_example", "load_file",
            "loads", "resolve"]
@@ -397,26 +398,36 @@ def from_dict(data: Mapping[str, Any], *, source: str = "<dict>", hinge_model: s
         return from_resolved(data, source=source, where=where, hinge_model=hinge_model,
                              hinge_model_option=hinge_model_option)
     except MechanismError as error:
-        notes = _bare_coordinate_overrides(overrides, override_option, data, where)
+        notes = _bare_override_notes(description, overrides, override_option, data, where)
         if not notes:
             raise
         raise MechanismError([*error.problems, *notes], parameter=error.parameter) from None
 
 
-def _bare_coordinate_overrides(overrides: Mapping[str, Any] | None, option: str | None, data: Mapping,
-                               where: str) -> list[str]:
-    """A note for each override that set a coordinate to a bare number over 1 m (SI: metres, where the file's own
-    bare coordinates are in its length_unit), for the messages of a description that then fails its checks."""
+def _bare_override_notes(description: Description, overrides: Mapping[str, Any] | None, option: str | None,
+                         data: Mapping, where: str) -> list[str]:
+    """A note for each override that set a length to a bare number (SI: metres), for the messages of a
+    description that then fails its checks: a coordinate over 1 m (the file's own bare coordinates are in its
+    length_unit), and a length parameter of ``[parameters]`` (``--set t=0.6`` is 0.6 m)."""
     unit = data.get("length_unit", "mm") if isinstance(data.get("length_unit", "mm"), str) else "mm"
     notes = []
     for name, value in (overrides or {}).items():
-        keys = [part for part in str(name).split(".") if not part.lstrip("-").isdigit()]
         number = _bare_number(value)
-        if keys and keys[-1] in COORDINATE_KEYS and number is not None and abs(number) > 1.0:
-            label = f"{option} {name}={value}" if option else f"overrides[{name!r}] = {value!r}"
-            notes.append(f"{where}: note: {label} is {number:g} m: a bare number given as an override is SI "
-                         f"(metres for a coordinate), while the file's bare coordinates are in its length_unit; "
-                         f"for {number:g} {unit} write '{number:g} {unit}'")
+        if number is None:
+            continue
+        keys = [part for part in str(name).split(".") if not part.lstrip("-").isdigit()]
+        parameter = str(name).removeprefix("parameters.")
+        default = description.defaults.get(parameter)
+        if keys and keys[-1] in COORDINATE_KEYS and abs(number) > 1.0:
+            read = "metres for a coordinate), while the file's bare coordinates are in its length_unit"
+        elif default is not None and tuple(default.dims) == LENGTH:
+            read = (f"metres for the length {parameter}, whose default is "
+                    f"{description.table.expressions[parameter].text!r})")
+        else:
+            continue
+        label = f"{option} {name}={value}" if option else f"overrides[{name!r}] = {value!r}"
+        notes.append(f"{where}: note: {label} is {number:g} m: a bare number given as an override is SI ({read}; "
+                     f"for {number:g} {unit} write '{number:g} {unit}'")
     return notes
 
 
