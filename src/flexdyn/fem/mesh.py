@@ -451,7 +451,7 @@ def _size_field(gmsh, zones, n_across, body_size, grading, interrupted: list[boo
 
 
 def _size_function(zones, n_across, body_size, grading,
-                   interrupted: list[bool]) -> Callable[[int, int, float, float, float, float], float]:
+                   interrupted: list[bool] | None = None) -> Callable[[int, int, float, float, float, float], float]:
     """gmsh's size callback ``size(dim, tag, x, y, z, lc)``, m: the smallest over the hinges of the neck's
     thickness / ``n_across`` at the nearest abscissa along it, plus ``grading`` times the distance (|.|_1 in the
     hinge's frame) from its zone, and at most ``body_size``.
@@ -478,6 +478,7 @@ def _size_function(zones, n_across, body_size, grading,
                 buckets.setdefault((i, j), []).append(table)
     empty: list = []
     floor, bisect_right = math.floor, bisect.bisect_right
+    interrupted = [] if interrupted is None else interrupted
 
     def size(dim, tag, x, y, z, lc):
         if interrupted:
