@@ -162,3 +162,16 @@ def test_a_locked_mechanism_no_prb_model_can_carry_is_refused(tmp_path):
     path.write_text(_rotor_toml(hinge='stiffness = "2 N m/rad"'))
     with pytest.raises(InputError, match=r"the joints lock.*no other PRB model builds: PRB compliance: "):
         compare_mechanism(fd.load(path), fem=False)
+
+
+def test_a_large_rotation_run_is_refused_without_sending_the_user_to_the_pin_model(tmp_path, capsys):
+    # simulate --nonlinear said "use --hinge-model prb", and the pin model then said the joints lock and to use
+    # --hinge-model compliance (a new user's rotary stage, H38): with the joints locked as pins no hinge model has
+    # a large-rotation form here, and the message says so once
+    path = tmp_path / "rotor.toml"
+    path.write_text(_rotor_toml())
+    port = fd.load(path).ports[0].name
+    code = main(["simulate", str(path), "--hinge-model", "compliance", "--excite", f"step:{port}:1 N", "--nonlinear"])
+    err = capsys.readouterr().err
+    assert code == 2 and "as pins the joints of" in err and "lock (0 degrees of freedom)" in err
+    assert "simulate without --nonlinear" in err and "--hinge-model prb" not in err

@@ -35,6 +35,7 @@ import scipy.linalg
 
 from ..errors import InputError
 from ..results import TimeResponse
+from .assembly import LockedJoints, build
 from .bodies import rotation
 from .response import initial_state
 from .validity import hinge_model_setting
@@ -95,12 +96,26 @@ def check_large_rotation(model, names: dict[str, str] | None = None) -> None:
     if model.hinge_model == "prb" and not model.fe_hinges:
         return
     chosen = model.fe_hinges or model.hinge_model
+    _refuse_locked_pins(model, chosen, names)
     if "hinge_model" not in names:
         raise InputError(f"the nonlinear simulation is of the PRB (revolute) model; the {chosen} model has no "
                          "large-rotation form here (build it with hinge_model='prb')", parameter="model")
     raise InputError(f"{names.get('nonlinear', 'nonlinear')}: the large-rotation simulation is of the PRB "
                      f"(revolute) model; the {chosen} hinge model has no large-rotation form here: use "
                      f"{hinge_model_setting(names['hinge_model'], 'prb')}", parameter="nonlinear")
+
+
+def _refuse_locked_pins(model, chosen: str, names: dict[str, str]) -> None:
+    """Refuse without pointing to the pin model when its joints lock: then no hinge model here has a
+    large-rotation form (advising the pin model would send the user on to a refusal that advises this one)."""
+    try:
+        build(model.mechanism, hinge_model="prb")
+    except LockedJoints:
+        flag = names.get("nonlinear", "nonlinear")
+        raise InputError(f"{flag}: the large-rotation simulation is of the PRB (revolute) model, and as pins the "
+                         f"joints of '{model.mechanism.name}' lock (0 degrees of freedom): its motion is the "
+                         f"hinges' compliance, which only the linear {chosen} model has; simulate without "
+                         f"{flag}", parameter="nonlinear") from None
 
 
 class NonlinearPRB:
