@@ -106,6 +106,9 @@ def test_lever_bending_warns_with_the_consequence(lever):
     assert f"the PRB stiffness at input is {k['prb'] / k['fem']:.2g} x the FE's" in line
     assert f"(PRB compliance {k['prb_compliance'] / k['fem']:.2g} x)" in line
     assert k["prb"] / k["fem"] > 3                  # what the user saw: 3.63e5 against 8.48e4 N/m
+    # the compliance model has the same rigid links: the pins' excess over it (4.3 against 1.6, > 1.5 x) is the
+    # hinges' axial and shear compliance, and the sentence says so (it blamed the links alone, H38-2)
+    assert k["prb"] / k["prb_compliance"] > 1.5 and "axial and shear compliance the pins leave out" in line
     # the numbers docs/report.md quotes (2 figures: the coarse mesh moves them by < 0.5 %)
     assert (f"{100 * share:.2g}", f"{k['prb'] / k['fem']:.2g}", f"{k['prb_compliance'] / k['fem']:.2g}") == \
         ("34", "4.3", "1.6")

@@ -111,6 +111,10 @@ def _hinge_warnings(energy: ModeEnergy, label: str, pin: bool) -> list[str]:
 #: The PRB models a static warning compares with the FE, and their names in its sentence.
 _PRB_NAMES = {"prb": "PRB", "prb_compliance": "PRB compliance"}
 
+#: A pin model this many times stiffer than the compliance model (both with rigid links) at a port: the rest of its
+#: excess over the FE is the hinges' axial and shear compliance, which the sentence then says.
+_PIN_EXCESS = 1.5
+
 
 def _stiffness_ratios(port: str, sources: dict) -> str:
     """``its stiffness at input is 4.3 x the FE's (PRB compliance 1.6 x)``: each PRB model's over the FE's."""
@@ -121,8 +125,13 @@ def _stiffness_ratios(port: str, sources: dict) -> str:
     if not ratios:
         return f"no PRB model has a stiffness at {port} to set beside the FE's"
     (first, r), rest = ratios[0], ratios[1:]
-    return (f"the {first} stiffness at {port} is {r:.2g} x the FE's"
-            + "".join(f" ({label} {q:.2g} x)" for label, q in rest))
+    text = f"the {first} stiffness at {port} is {r:.2g} x the FE's" + "".join(f" ({label} {q:.2g} x)"
+                                                                          for label, q in rest)
+    by = dict(ratios)
+    if by.get("PRB", 0.0) > _PIN_EXCESS * by.get("PRB compliance", np.inf):  # the same rigid links in both
+        text += ("; the pin model's excess over the compliance model, whose links are as rigid, is the hinges' "
+                 "axial and shear compliance the pins leave out")
+    return text
 
 
 def static_energy_warnings(energy: ModeEnergy, port: str, sources: dict, pin: bool = True,
@@ -165,7 +174,8 @@ def static_energy_warnings(energy: ModeEnergy, port: str, sources: dict, pin: bo
     ...            "prb_compliance": {"port_stiffness": {"input": 1.39e5}}}
     >>> print(static_energy_warnings(e, "input", sources)[0])
     force at input: the bodies hold 34 % of the strain energy (lever 34 %): the links bend, which the PRB's rigid \
-links leave out: the PRB stiffness at input is 4.3 x the FE's (PRB compliance 1.6 x)
+links leave out: the PRB stiffness at input is 4.3 x the FE's (PRB compliance 1.6 x); the pin model's excess over \
+the compliance model, whose links are as rigid, is the hinges' axial and shear compliance the pins leave out
     """
     label = f"force at {port}"
     lines = []
