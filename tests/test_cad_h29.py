@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 
 import ezdxf
 import pytest
@@ -212,3 +213,24 @@ def test_an_unparsable_step_file_gives_one_message_and_none_of_opencascades(tmp_
     shown = capfd.readouterr()
     assert "StepFile" not in shown.out + shown.err
     assert len(shown.err.strip().splitlines()) == 1 and "no solid" in shown.err
+
+
+def test_a_neck_the_drawing_does_not_name_as_a_hinge_is_warned(tmp_path):
+    # a new user's folded-leaf stage (H38): exported and imported back, the 8 mm stage between the inner leaves'
+    # roots read as a ninth hinge, a leaf t 8 mm, exit 0 and silent (its first mode 228.8 -> 273.5 Hz). The DXF
+    # names its 8 hinges on the layer 'hinges'; the neck it does not name is warned. The shipped round trips,
+    # every neck named, stay silent (tests/test_cad_import.py).
+    from flexdyn.cad.importer import import_dxf
+
+    mech = fd.load(Path(__file__).parent / "mechanisms" / "double-compound-stage-8mm.toml")
+    path = tmp_path / "stage.dxf"
+    write_dxf(mech, path)
+    result = import_dxf(path, thickness=mech.thickness, material="Al 7075-T6")
+    warned = [n for n in result.notes if n.startswith("warning: the neck at")]
+    assert len(result.mechanism.hinges) == 9 and len(warned) == 1
+    assert "(0, 0) mm (leaf, l 19.5 mm, t 8 mm) is read as hinge 'H5'" in warned[0]
+    assert "names its 8 hinges on the layer 'hinges'" in warned[0]
+    lever = fd.load_example("lever-1-3")
+    write_dxf(lever, tmp_path / "lever.dxf")
+    assert not [n for n in import_dxf(tmp_path / "lever.dxf", thickness=lever.thickness,
+                                      material="AISI 1045").notes if "warning" in n]

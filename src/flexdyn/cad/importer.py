@@ -207,16 +207,36 @@ def _body_names(drawing: Drawing, pieces, fixed: set[int], reach: float) -> list
     return _unique([names[k] for k in range(len(pieces))])
 
 
-def _hinge_names(drawing: Drawing, necks) -> list[str]:
+def _hinge_labels(drawing: Drawing, necks) -> tuple[list[str | None], int]:
+    """The text on the ``hinges`` layer inside each neck's rectangle (None where there is none), and how many
+    such texts the drawing has."""
     from shapely.geometry import Point, Polygon
 
     labels = [(text, p) for role, text, p in drawing.texts if role == "hinges" and text]
-    names = []
-    for n, neck in enumerate(necks):
+    found = []
+    for neck in necks:
         rect = Polygon(neck.rectangle())
         named = [text for text, p in labels if rect.covers(Point(p))]
-        names.append(named[0] if named else f"H{n + 1}")
-    return _unique(names)
+        found.append(named[0] if named else None)
+    return found, len(labels)
+
+
+def _hinge_names(drawing: Drawing, necks) -> list[str]:
+    labels, _ = _hinge_labels(drawing, necks)
+    return _unique([label or f"H{n + 1}" for n, label in enumerate(labels)])
+
+
+def _unlabelled_necks(drawing: Drawing, necks, fmt) -> list[str]:
+    """A warning for each neck the outline's rules found where the drawing names its hinges on the ``hinges``
+    layer (flexdyn's export does) but names none there: a body's narrow section read as a hinge (a stage as
+    thick as a leaf is long, after a round trip)."""
+    labels, count = _hinge_labels(drawing, necks)
+    if not count:
+        return []
+    return [f"warning: the neck at {fmt(neck.at)} ({neck.type}, {_dims(neck)}) is read as hinge 'H{n + 1}', but "
+            f"the drawing names its {count} hinge{'s' if count != 1 else ''} on the layer 'hinges' and none "
+            "there: it may be a narrow section of a body, not a hinge; check it in the figure"
+            for n, (neck, label) in enumerate(zip(necks, labels, strict=True)) if label is None]
 
 
 def _label(drawing: Drawing, role: str, point, used: set, reach: float) -> str | None:
@@ -410,7 +430,8 @@ def _recognised(drawing: Drawing, path, *, thickness: float, material: str, grou
     names = _body_names(drawing, pieces, fixed, reach)
     ports, sensors, notes = _ports(drawing, pieces, names, reach, 0.05 * extent, fmt)
     notes = [*([f"warning: {drawing.unit_warning}"] if drawing.unit_warning else []),
-             f"fixed: {', '.join(names[k] for k in sorted(fixed))}, {why}", *notes]
+             *_unlabelled_necks(drawing, necks, fmt), f"fixed: {', '.join(names[k] for k in sorted(fixed))}, {why}",
+             *notes]
     data = {"name": name or Path(path).stem, "description": f"imported from the drawing {Path(path).name}",
             "length_unit": "m", "material": material, "plate": {"thickness": float(thickness)},
             "body": [_body_entry(names[k], p, k in fixed) for k, p in enumerate(pieces)],
