@@ -43,6 +43,23 @@ def test_csv_with_sampling_rate_in_the_header_and_no_time_column(tmp_path):
     assert record.quantity == "velocity"
 
 
+
+@pytest.mark.parametrize(("header", "fs", "said"), [
+    ("time,acc", 2.0, "time column 'time' has no unit: read as seconds, a sampling rate of 2 Hz"),
+    ("time [ms],acc", 2000.0, None),
+])
+def test_a_time_column_without_a_unit_is_said_to_be_seconds(tmp_path, header, fs, said):
+    # a new user's record with its time in ms under a bare 'time' header (H29-9): read as seconds, the 50 Hz mode
+    # came out at 0.05 Hz with nothing in the assumptions about the time column
+    path = tmp_path / "ms.csv"
+    t_ms = np.arange(400) * 0.5
+    np.savetxt(path, np.column_stack([t_ms, np.cos(2 * np.pi * 0.05 * t_ms)]), delimiter=",", header=header,
+               comments="")
+    record = read_record(path)
+    assert record.fs == pytest.approx(fs)
+    assert [a for a in record.assumptions if "has no unit" in a] == ([] if said is None else [
+        f"{said} (for milliseconds write 'time [ms]' in its header)"])
+
 def _write(tmp_path, name, columns, header="time [s],acc [m/s^2]"):
     path = tmp_path / name
     np.savetxt(path, np.column_stack(columns), delimiter=",", header=header, comments="")

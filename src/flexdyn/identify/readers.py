@@ -376,7 +376,7 @@ def _time_axis(cols: _Columns, dt, roles, time_known, assumptions) -> tuple[floa
     then marks), checked against ``dt`` when both are known; or ``dt`` and 0."""
     source, names, units, columns = cols.source, cols.names, cols.units, cols.columns
     time_index = [i for i, r in roles.items() if r == "time"]
-    time = time_known
+    time, unitless = time_known, None  # unitless: the name of a time column read without a unit
     if time is None and time_index:
         k = time_index[0]
         scale = 1.0
@@ -387,12 +387,17 @@ def _time_axis(cols: _Columns, dt, roles, time_known, assumptions) -> tuple[floa
                 raise InputError(f"{source}: time column '{names[k]}' has unit '{units[k]}', which is not a time "
                                  f"(use s, ms, ...)") from None
         time = columns[k] * scale
+        unitless = None if units[k] else names[k]
     if time is None and dt is None and cols.count > 1 and _is_time_column(columns[0]):
         roles[0] = "time"
         time = columns[0]
+        unitless = names[0]
         assumptions.append(f"column '{names[0]}' taken as time (strictly increasing)")
     if time is not None:
         file_dt = _check_time(np.asarray(time, dtype=float), source)
+        if time_known is None and unitless is not None:  # a column in ms read as s is a sampling rate 1000 x low
+            assumptions.append(f"time column '{unitless}' has no unit: read as seconds, a sampling rate of "
+                               f"{1 / file_dt:.6g} Hz (for milliseconds write '{unitless} [ms]' in its header)")
         if dt is not None and abs(file_dt - dt) > 1e-6 * dt:
             raise InputError(
                 f"{source}: fs={1 / dt:g} Hz disagrees with the file's time column ({1 / file_dt:.6g} Hz) "
