@@ -59,7 +59,8 @@ class PRBAnalysis:
     def __repr__(self) -> str:
         f = self.modes.frequencies
         return (f"<PRBAnalysis of '{self.model.mechanism.name}' ({self.hinge_model}): {self.model.dof} DOF, "
-                f"{len(f)} modes from {f[0]:.4g} Hz, {len(self.assumptions)} assumptions>")
+                f"{len(f)} mode{'s' if len(f) != 1 else ''} from {f[0]:.4g} Hz, {len(self.assumptions)} "
+                f"assumption{'s' if len(self.assumptions) != 1 else ''}>")
 
     @property
     def hinge_model(self) -> str:
