@@ -69,4 +69,4 @@ def test_the_analysis_summary_counts_in_the_singular_when_there_is_one():
     # a new user saw "1 modes" in the PRBAnalysis repr (H28-9); the single-hinge lever has one mode, five assumptions
     analysis = fd.prb.analyze(fd.load_example("single-hinge-lever"))
     assert (len(analysis.modes.frequencies), len(analysis.assumptions)) == (1, 5)
-    assert ", 1 DOF, 1 mode from " in repr(analysis) and repr(analysis).endswith(", 5 assumptions>")
+    assert ": 1 DOF, 1 mode from " in repr(analysis) and repr(analysis).endswith(", 5 assumptions>")
