@@ -34,7 +34,7 @@ from ..materials import Material, check_safety_factor
 from ..mechanism.model import Body, Hinge, Mechanism
 from ..results import StaticResult
 from .assembly import FEModel, build
-from .energy import _part_geometry, _reference_nodes, _skfem_setup, element_fields, stress_tensor
+from .energy import _part_geometry, _reference_nodes, _skfem_setup, element_fields, port_deflections, stress_tensor
 from .geometry import hinge_zone, local_coordinates
 from .mesh import FEMesh, mesh
 from .modal import factorize
@@ -187,9 +187,8 @@ class _PortCases:
 
     @classmethod
     def solve(cls, model: FEModel, gs: dict[str, np.ndarray], force: float, solver: str) -> _PortCases:
-        rhs = np.column_stack([force * g for g in gs.values()])
-        solve_k = factorize(model.K_free, solver)
-        return cls(gs, np.column_stack([solve_k(rhs[:, j]) for j in range(rhs.shape[1])]), force)
+        columns = port_deflections(model, list(gs), force, solver)  # gs are model.port_vector of each port
+        return cls(gs, np.column_stack([columns[p] for p in gs]), force)
 
     def column(self, port: str) -> np.ndarray:
         """Free-DOF displacements under the force at ``port``."""
@@ -419,14 +418,13 @@ def _section_forces(model: FEModel, u_nodal: np.ndarray, elements: np.ndarray, z
     a tapered custom contour)."""
     scale = model.thickness if model.dim == 2 else 1.0
     depth = 1.0 if model.dim == 2 else model.thickness  # 3D: dx is a volume, b thick
-    centre, half = 0.0, zone.length / 2
     c, s = np.cos(zone.axis), np.sin(zone.axis)
     R = np.array([[c, s], [-s, c]])
     moment = axial = shear = length = 0.0
     for _, _, grad, dx, x in element_fields(model, u_nodal, elements):
         local_sigma = np.einsum("ij,...jk,lk->...il", R, stress_tensor(model, grad)[..., :2, :2], R)
         loc = local_coordinates(zone, x.reshape(-1, x.shape[-1]))
-        inside = np.abs(loc[:, 0] - centre) <= half
+        inside = np.abs(loc[:, 0]) <= zone.length / 2  # the neck, not its end strips
         area, xl, yl = dx.ravel()[inside], loc[inside, 0], loc[inside, 1]
         sxx, txy = local_sigma[..., 0, 0].ravel()[inside], local_sigma[..., 0, 1].ravel()[inside]
         axial += scale * float(np.sum(area * sxx))
